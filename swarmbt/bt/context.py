@@ -1,0 +1,155 @@
+"""What a behaviour node may see and touch during one tick: the :class:`TickContext`.
+
+A node never sees the world. It sees, for the robots it is ticked for (rows ``idx`` of the batch):
+
+* ``bb`` -- the robots' blackboards: one column per key over all robots of all worlds;
+* ``senses`` -- proximity sensors (at nest, at food, obstacle ahead) and, for robots that have one,
+  a compass;
+* ``radio`` -- what each robot heard this step: for every sender in its world, whether it was heard,
+  its range and bearing in the receiver's own frame, and the values in its message;
+* ``hardware`` -- the robot's own constants (radio range, top speed, body radius);
+* ``uniform`` -- random numbers that depend only on (world seed, step, stream, robot).
+
+Rows are global over the batch (``row = world * n + robot``); radio matrices have one row per robot
+and one column per robot *of the same world*. Everything a node reads is indexed by ``idx``, so a
+node ticked for one robot (the py_trees executor) computes exactly what it computes for that robot
+when ticked for all robots at once (the batched executor).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from swarmbt import rng
+from swarmbt.errors import RegistryError
+from swarmbt.scenario.model import SwarmSpec
+
+IndexArray = NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class KeySpec:
+    """A blackboard key: its dtype, its value at the start of a run, and what it means."""
+
+    dtype: Any
+    default: Any = 0
+    doc: str = ""
+    broadcast: bool = False  # part of the robot's outgoing message
+
+
+class Blackboard(Mapping[str, np.ndarray]):
+    """Columnar blackboards of every robot in a batch: ``bb[key][row]`` is one robot's value.
+
+    This replaces py_trees' process-global ``Blackboard``: each robot's keys live in its own row,
+    so nothing can leak between robots, worlds or runs.
+    """
+
+    def __init__(self, rows: int) -> None:
+        self.rows = rows
+        self._columns: dict[str, np.ndarray] = {}
+        self.specs: dict[str, KeySpec] = {}
+
+    def declare(self, key: str, spec: KeySpec) -> np.ndarray:
+        """Create ``key`` (idempotent for an identical spec) and return its column."""
+        if key in self.specs:
+            old = self.specs[key]
+            if np.dtype(old.dtype) != np.dtype(spec.dtype) or old.default != spec.default:
+                raise RegistryError(
+                    f"blackboard key '{key}' declared twice with different types or defaults "
+                    f"({np.dtype(old.dtype)}={old.default!r} vs {np.dtype(spec.dtype)}={spec.default!r})"
+                )
+            return self._columns[key]
+        self.specs[key] = spec
+        col = np.full(self.rows, spec.default, dtype=spec.dtype)
+        self._columns[key] = col
+        return col
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        try:
+            return self._columns[key]
+        except KeyError:
+            raise KeyError(f"blackboard key '{key}' was never declared") from None
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._columns)
+
+    def __len__(self) -> int:
+        return len(self._columns)
+
+    def row(self, r: int) -> dict[str, Any]:
+        """One robot's blackboard as a plain dict (for display and tests)."""
+        return {k: v[r].item() for k, v in self._columns.items()}
+
+    def reset_rows(self, rows: IndexArray) -> None:
+        """Put ``rows`` back to every key's default."""
+        for k, col in self._columns.items():
+            col[rows] = self.specs[k].default
+
+
+@dataclass
+class Senses:
+    """Proximity sensors, one value per robot row. ``compass`` is NaN for robots without one."""
+
+    at_nest: NDArray[np.bool_]
+    at_food: NDArray[np.bool_]
+    obstacle_ahead: NDArray[np.bool_]
+    compass: NDArray[np.float64]
+
+
+@dataclass
+class Radio:
+    """What every robot heard this step.
+
+    ``heard[row, j]`` -- robot ``row`` received the message of robot ``j`` of its own world.
+    ``range``/``bearing`` -- metres and radians (anticlockwise from the receiver's heading).
+    ``rel_x``/``rel_y`` -- the sender's position in the receiver's frame (x ahead, y to the left).
+    ``messages[key]`` -- shape (worlds, n): what each robot broadcast (the previous step's values).
+    """
+
+    heard: NDArray[np.bool_]
+    range: NDArray[np.float64]
+    bearing: NDArray[np.float64]
+    rel_x: NDArray[np.float64]
+    rel_y: NDArray[np.float64]
+    messages: dict[str, np.ndarray]
+    world_of: NDArray[np.intp]
+
+    def values(self, key: str, idx: IndexArray) -> np.ndarray:
+        """(len(idx), n): the ``key`` value each robot of ``idx`` heard from each sender, 0 if unheard."""
+        sent = self.messages[key][self.world_of[idx]]
+        return np.where(self.heard[idx], sent, np.zeros((), dtype=sent.dtype))
+
+
+@dataclass
+class TickContext:
+    """Everything a node may read during one tick; see the module docstring."""
+
+    step: int
+    n: int
+    seeds: NDArray[np.uint64]  # (worlds,)
+    world_of: NDArray[np.intp]  # (rows,)
+    local: NDArray[np.intp]  # (rows,) robot index within its world
+    bb: Blackboard
+    senses: Senses
+    radio: Radio
+    hardware: SwarmSpec
+    roles: tuple[str, ...]
+    signals: Mapping[str, str] = field(default_factory=dict)  # name -> "gradient" | "flood"
+
+    def uniform(self, stream: int, idx: IndexArray, draw: int = 0) -> NDArray[np.float64]:
+        """Uniform [0, 1) numbers for robots ``idx``, from this node's ``stream``."""
+        return rng.uniform(self.seeds[self.world_of[idx]], self.step, stream, self.local[idx], draw)
+
+    def role_code(self, role: str) -> int:
+        """The integer stored in the ``role`` key for ``role``."""
+        return self.roles.index(role)
+
+    def set_motion(self, idx: IndexArray, vx: np.ndarray | float, vy: np.ndarray | float) -> None:
+        """Ask robots ``idx`` to move with velocity (vx, vy) m/step in their own frame this step."""
+        self.bb["cmd_x"][idx] = vx
+        self.bb["cmd_y"][idx] = vy

@@ -1,0 +1,63 @@
+"""Counter-based random numbers.
+
+Every random number in swarmbt is a pure function of (world seed, step, stream, robot, draw):
+a splitmix64-style hash of those integers. There is no generator state to advance, so a world's
+trajectory cannot depend on which batch it runs in, on the executor that ticks its trees (each robot
+alone, or all robots at once), or on the process. ``stream`` names the consumer -- a behaviour node
+(from its position in its tree), the message-loss model, the initial placement -- so that two
+consumers never share numbers.
+
+Never use Python's ``random`` or ``np.random``'s global state anywhere in the simulation.
+"""
+
+from __future__ import annotations
+
+import zlib
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_S30, _S27, _S31, _S11 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11)
+_TO_UNIT = 1.0 / float(1 << 53)
+
+
+def stream_id(name: str) -> int:
+    """A stable 32-bit stream number for a consumer's name (the same in every process)."""
+    return zlib.crc32(name.encode("utf-8"))
+
+
+def _mix(x: NDArray[np.uint64]) -> NDArray[np.uint64]:
+    x = x ^ (x >> _S30)
+    x = x * _M1
+    x = x ^ (x >> _S27)
+    x = x * _M2
+    return x ^ (x >> _S31)
+
+
+def hash_u64(seed: ArrayLike, step: int, stream: int, robot: ArrayLike, draw: int = 0) -> NDArray[np.uint64]:
+    """64 random bits per element; ``seed`` and ``robot`` broadcast against each other."""
+    with np.errstate(over="ignore"):
+        s = np.asarray(seed, dtype=np.uint64)
+        r = np.asarray(robot, dtype=np.uint64)
+        h = _mix(s * _GOLDEN + np.uint64(0x632BE59BD9B4E019))
+        h = _mix(h ^ (np.uint64(step & 0xFFFFFFFFFFFF) * _GOLDEN))
+        h = _mix(h ^ (np.uint64(stream & 0xFFFFFFFF) * _M1))
+        h = _mix(h ^ ((r + np.uint64(1)) * _M2))
+        h = _mix(h ^ np.uint64(draw & 0xFFFFFFFF))
+    return h
+
+
+def uniform(seed: ArrayLike, step: int, stream: int, robot: ArrayLike, draw: int = 0) -> NDArray[np.float64]:
+    """Uniform floats in [0, 1), one per element of the broadcast of ``seed`` and ``robot``."""
+    bits = hash_u64(seed, step, stream, robot, draw)
+    return (bits >> _S11).astype(np.float64) * _TO_UNIT
+
+
+def normal(seed: ArrayLike, step: int, stream: int, robot: ArrayLike, draw: int = 0) -> NDArray[np.float64]:
+    """Standard normal floats (Box-Muller over two independent uniform draws)."""
+    u1 = uniform(seed, step, stream, robot, 2 * draw)
+    u2 = uniform(seed, step, stream, robot, 2 * draw + 1)
+    return np.sqrt(-2.0 * np.log1p(-u1)) * np.cos(2.0 * np.pi * u2)

@@ -1,0 +1,247 @@
+"""The scenario format as frozen pydantic models.
+
+These models are the single definition of what a scenario file may contain: the loader validates
+against them, ``swarmbt schema`` prints their JSON Schema, and the simulation reads them. Every model
+forbids unknown keys and non-finite numbers, and runs in strict mode so that ``robots: "20"`` is an
+error rather than a silent conversion. Defaults are documented in ``docs/defaults.md`` with the
+reason for each; the numbers here must match that page.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+_CONFIG = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
+
+PositiveFloat = Annotated[float, Field(gt=0)]
+Probability = Annotated[float, Field(ge=0, lt=1)]
+Name = Annotated[str, Field(min_length=1, max_length=200, pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")]
+
+
+class _Model(BaseModel):
+    model_config = _CONFIG
+
+
+class NestSpec(_Model):
+    """The nest: a disc at the origin. Robots touching it sense ``at_nest``."""
+
+    radius: Annotated[float, Field(gt=0, le=100, description="nest radius, metres")] = 0.15
+
+
+class FoodSpec(_Model):
+    """The food source: one disc with unlimited units, placed ``distance`` metres from the nest."""
+
+    distance: Annotated[float, Field(ge=0, le=1000, description="metres from the nest centre")] = 2.0
+    bearing: float | Literal["random"] = Field(
+        default="random", description="radians anticlockwise from east, or 'random' (drawn from the seed)"
+    )
+    radius: Annotated[float, Field(gt=0, le=100, description="food disc radius, metres")] = 0.1
+
+
+class WorldSpec(_Model):
+    """The arena: a circular wall around a nest at the origin and one food source."""
+
+    arena_radius: Annotated[float, Field(gt=0, le=1000, description="wall radius, metres")] = 5.0
+    nest: NestSpec = NestSpec()
+    food: FoodSpec = FoodSpec()
+
+    @model_validator(mode="after")
+    def _food_inside(self) -> WorldSpec:
+        if self.food.distance + self.food.radius > self.arena_radius:
+            raise ValueError(
+                f"food at {self.food.distance} m (radius {self.food.radius}) lies outside the arena "
+                f"(radius {self.arena_radius})"
+            )
+        return self
+
+
+class SwarmSpec(_Model):
+    """The robots: how many, their bodies, motors and radios."""
+
+    robots: Annotated[int, Field(ge=1, le=10_000, description="robots per world")] = 20
+    comm_range: Annotated[float, Field(gt=0, le=1000, description="radio range, metres")] = 1.0
+    body_radius: Annotated[float, Field(gt=0, le=10, description="body radius, metres")] = 0.035
+    max_speed: Annotated[float, Field(gt=0, le=10, description="top forward speed, metres per step")] = 0.05
+    max_turn: Annotated[
+        float, Field(gt=0, le=math.pi, description="largest heading change in one step, radians")
+    ] = math.pi / 4
+    pullers: Annotated[int, Field(ge=0, description="robots with a compass (the sweeper's pullers)")] = 2
+    message_loss: Probability = Field(default=0.0, description="chance that one message on one link is lost")
+    start_spacing: Annotated[
+        float, Field(gt=0, le=10, description="centre-to-centre spacing of the start cluster, metres")
+    ] = 0.09
+    substeps: Annotated[int, Field(ge=1, le=50, description="physics sub-steps per 1 s step")] = 2
+    roles: tuple[Name, ...] = Field(default=("walker", "beacon"), min_length=1, max_length=16)
+    initial_role: Name = "walker"
+
+    @model_validator(mode="after")
+    def _consistent(self) -> SwarmSpec:
+        if self.pullers > self.robots:
+            raise ValueError(f"pullers ({self.pullers}) cannot exceed robots ({self.robots})")
+        if len(set(self.roles)) != len(self.roles):
+            raise ValueError("roles must be distinct")
+        if self.initial_role not in self.roles:
+            raise ValueError(f"initial_role '{self.initial_role}' is not one of roles {list(self.roles)}")
+        if self.max_speed >= 2 * self.body_radius * self.substeps:
+            raise ValueError(
+                f"max_speed {self.max_speed} m/step with {self.substeps} substeps could tunnel through a "
+                f"robot of radius {self.body_radius}: raise substeps"
+            )
+        return self
+
+
+Relay = Name | list[Name]
+
+
+class GradientSpec(_Model):
+    """A hop-count gradient: 1 at a source, else 1 + the least non-zero value heard from relays.
+
+    ``source`` names predicates on the robot's own senses (``at_nest``, ``at_food``, ``carrying``,
+    ``is_<role>``, ``hears_<role>``, ``puller``); any true makes the robot a source. Only robots
+    whose role is in ``relay`` (or every robot, for ``all``) broadcast their value.
+    """
+
+    source: Name | list[Name]
+    relay: Relay = "all"
+    max_hops: Annotated[int, Field(ge=1, le=1000, description="values above this fall to 0")] = 40
+    sources_relay_only: bool = Field(
+        default=True, description="only relays can be sources (the paper: 'any beacon next to the nest')"
+    )
+
+
+class FloodSpec(_Model):
+    """A one-shot command: raised by an ``emit_flood`` node, spread one hop per step by relays."""
+
+    relay: Relay = "all"
+
+
+class SignalSpec(_Model):
+    """Exactly one of ``gradient`` or ``flood``."""
+
+    gradient: GradientSpec | None = None
+    flood: FloodSpec | None = None
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> SignalSpec:
+        if (self.gradient is None) == (self.flood is None):
+            raise ValueError("a signal is exactly one of {gradient: {...}} or {flood: {...}}")
+        return self
+
+    @property
+    def kind(self) -> str:
+        return "gradient" if self.gradient is not None else "flood"
+
+
+class Condition(_Model):
+    """A switch condition on the robot's own blackboard.
+
+    Forms: ``{signal: S, zero_for: K}``, ``{signal: S, nonzero_for: K}``, ``{signal: S, above: V}``,
+    ``{signal: S, below: V}``, ``{flood: F}``, ``{in_phase_for: K}``, ``{all: [...]}``,
+    ``{any: [...]}``, ``{not: {...}}``.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False,
+                              populate_by_name=True)
+
+    signal: Name | None = None
+    zero_for: Annotated[int, Field(ge=1)] | None = None
+    nonzero_for: Annotated[int, Field(ge=1)] | None = None
+    above: float | None = None
+    below: float | None = None
+    flood: Name | None = None
+    in_phase_for: Annotated[int, Field(ge=0)] | None = None
+    all_: list[Condition] | None = Field(default=None, alias="all")
+    any_: list[Condition] | None = Field(default=None, alias="any")
+    not_: Condition | None = Field(default=None, alias="not")
+
+    @model_validator(mode="after")
+    def _one_form(self) -> Condition:
+        tests = [k for k in ("zero_for", "nonzero_for", "above", "below") if getattr(self, k) is not None]
+        forms = sum(
+            [
+                self.signal is not None,
+                self.flood is not None,
+                self.in_phase_for is not None,
+                self.all_ is not None,
+                self.any_ is not None,
+                self.not_ is not None,
+            ]
+        )
+        if forms != 1:
+            raise ValueError(
+                "a condition has exactly one of signal, flood, in_phase_for, all, any, not"
+            )
+        if self.signal is not None and len(tests) != 1:
+            raise ValueError("a signal condition has exactly one of zero_for, nonzero_for, above, below")
+        if self.signal is None and tests:
+            raise ValueError(f"{tests[0]} needs a signal")
+        return self
+
+
+class SwitchRule(_Model):
+    """Move this robot to phase ``to`` when ``when`` holds on its own blackboard."""
+
+    to: Name
+    when: Condition
+
+
+class PhaseSpec(_Model):
+    """One algorithm of the colony-level state machine: a tree and the rules that leave it."""
+
+    tree: Name
+    switch: list[SwitchRule] = []
+    description: str = ""
+
+
+class PhasesSpec(BaseModel):
+    """``initial`` names the starting phase; every other key is a phase."""
+
+    model_config = ConfigDict(extra="allow", frozen=True, strict=True, allow_inf_nan=False)
+    __pydantic_extra__: dict[str, PhaseSpec] = Field(init=False)
+
+    initial: Name
+
+    @property
+    def phases(self) -> dict[str, PhaseSpec]:
+        return dict(self.__pydantic_extra__ or {})
+
+    @model_validator(mode="after")
+    def _initial_exists(self) -> PhasesSpec:
+        if not self.__pydantic_extra__:
+            raise ValueError("declare at least one phase besides 'initial'")
+        return self
+
+
+class StopSpec(_Model):
+    """When a world may stop before the step cap."""
+
+    after_found: Annotated[int, Field(ge=0)] | None = Field(
+        default=None, description="stop a world this many steps after food was first found"
+    )
+
+
+class Scenario(_Model):
+    """A whole scenario: the world, the swarm, its signals, its phases and its trees."""
+
+    name: Name
+    description: str = ""
+    extends: str | None = None
+    seed: Annotated[int, Field(ge=0, lt=2**48)] = 0
+    steps: Annotated[int, Field(ge=1, le=10_000_000, description="step cap (1 step = 1 s)")] = 40_000
+    stop: StopSpec = StopSpec()
+    world: WorldSpec = WorldSpec()
+    swarm: SwarmSpec = SwarmSpec()
+    signals: dict[Name, SignalSpec] = {}
+    phases: PhasesSpec
+    trees: dict[Name, Any] = {}
+
+
+def json_schema() -> dict[str, Any]:
+    """The JSON Schema of the scenario format (what ``swarmbt schema`` prints)."""
+    schema = Scenario.model_json_schema(by_alias=True)
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "swarmbt scenario"
+    return schema
