@@ -45,6 +45,7 @@ class WorldInfo:
     roles: tuple[str, ...]
     robots: int
     pullers: int
+    phases: tuple[str, ...] = ()
 
 
 class Node:

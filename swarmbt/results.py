@@ -1,0 +1,92 @@
+"""What a run reports: one :class:`RunResult` per world and a :class:`RunReport` per command.
+
+The JSON form is a contract (DESIGN.md §8): ``{"scenario", "runs": [{"seed", "found", "time_found",
+"returned", "return_rate", "found_in_phase", "phases", "state_digest", ...}], "summary"}``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """The outcome of one world.
+
+    ``time_found`` is the step at which a robot first touched the food (``None`` if never);
+    ``return_rate`` is food units delivered per step between then and the end of the run
+    (``None`` if food was never found); ``phases`` maps each phase to the first and last step at
+    which a robot entered it, their spread and how many robots did.
+    """
+
+    seed: int
+    found: bool
+    time_found: int | None
+    returned: int
+    return_rate: float | None
+    found_in_phase: str | None
+    phases: dict[str, dict[str, Any]]
+    state_digest: str
+    steps_run: int
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "seed": self.seed,
+            "found": self.found,
+            "time_found": self.time_found,
+            "returned": self.returned,
+            "return_rate": self.return_rate,
+            "found_in_phase": self.found_in_phase,
+            "phases": self.phases,
+            "state_digest": self.state_digest,
+            "steps_run": self.steps_run,
+        }
+
+
+def _mean_sd(values: list[float]) -> tuple[float | None, float | None]:
+    if not values:
+        return None, None
+    mean = sum(values) / len(values)
+    if len(values) < 2:
+        return mean, 0.0
+    var = sum((v - mean) ** 2 for v in values) / (len(values) - 1)
+    return mean, math.sqrt(var)
+
+
+@dataclass(frozen=True)
+class RunReport:
+    """Every world of one ``swarmbt run``."""
+
+    scenario: str
+    runs: list[RunResult] = field(default_factory=list)
+    executor: str = "batched"
+
+    def summary(self) -> dict[str, Any]:
+        found = [r for r in self.runs if r.found]
+        t_mean, t_sd = _mean_sd([float(r.time_found) for r in found if r.time_found is not None])
+        rr_mean, rr_sd = _mean_sd([r.return_rate for r in found if r.return_rate is not None])
+        by_phase: dict[str, int] = {}
+        for r in found:
+            if r.found_in_phase is not None:
+                by_phase[r.found_in_phase] = by_phase.get(r.found_in_phase, 0) + 1
+        return {
+            "runs": len(self.runs),
+            "found": len(found),
+            "success_rate": len(found) / len(self.runs) if self.runs else None,
+            "time_found_mean": t_mean,
+            "time_found_sd": t_sd,
+            "returned_mean": (sum(r.returned for r in self.runs) / len(self.runs)) if self.runs else None,
+            "return_rate_mean": rr_mean,
+            "return_rate_sd": rr_sd,
+            "found_in_phase": by_phase,
+            "executor": self.executor,
+        }
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "scenario": self.scenario,
+            "runs": [r.to_json() for r in self.runs],
+            "summary": self.summary(),
+        }

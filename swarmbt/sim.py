@@ -1,0 +1,291 @@
+"""A batch of independent worlds stepping together, and ``run_scenario``.
+
+:class:`Simulation` owns the columnar state of every world in the batch and runs the step pipeline
+(docs/architecture.md): sense, hear, signals, decide, switch, act, broadcast, record. A world's
+trajectory depends only on its scenario and seed: every random number is keyed by the world's seed,
+physics is one space per world, and finished worlds are frozen, not dropped, so the batch around a
+world never changes what happens in it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from swarmbt.bt.context import Blackboard, KeySpec, TickContext
+from swarmbt.bt.node import WorldInfo
+from swarmbt.phases import PhaseMachine
+from swarmbt.results import RunReport, RunResult
+from swarmbt.scenario.model import Scenario
+from swarmbt.world.geometry import pairwise
+from swarmbt.world.layout import food_positions, start_poses
+from swarmbt.world.metrics import Metrics
+from swarmbt.world.motion import governor, unicycle
+from swarmbt.world.physics import Physics
+from swarmbt.world.radio import hear
+from swarmbt.world.senses import sense
+from swarmbt.world.signals import SignalLayer
+
+if TYPE_CHECKING:
+    from swarmbt.bt.spec import TreeSpec
+    from swarmbt.scenario.loader import LoadedScenario
+
+EXECUTORS = ("batched", "py_trees")
+MAX_BATCH = 256  # worlds per batch; larger requests run as several batches (results are identical)
+
+Progress = Callable[[int, int], None]
+
+
+def builtin_keys() -> dict[str, KeySpec]:
+    """Blackboard keys every robot has, whatever its trees (docs/architecture.md)."""
+    return {
+        "role": KeySpec(np.int8, 0, "index into swarm.roles", True),
+        "puller": KeySpec(np.bool_, False, "has a compass; pulls the sweeper line", True),
+        "phase": KeySpec(np.int16, 0, "index of the robot's colony-level phase"),
+        "phase_since": KeySpec(np.int32, 0, "step the robot entered its phase"),
+        "carrying": KeySpec(np.bool_, False, "holds one food unit"),
+        "delivered": KeySpec(np.int32, 0, "food units this robot dropped at the nest"),
+        "cmd_x": KeySpec(np.float64, 0.0, "requested velocity ahead, m/step (cleared each step)"),
+        "cmd_y": KeySpec(np.float64, 0.0, "requested velocity to the left, m/step (cleared each step)"),
+        "force_x": KeySpec(np.float64, 0.0, "virtual force ahead (cleared each step)"),
+        "force_y": KeySpec(np.float64, 0.0, "virtual force to the left (cleared each step)"),
+    }
+
+
+class Simulation:
+    """Worlds of one scenario, one per seed, stepping together."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        trees: Mapping[str, TreeSpec],
+        seeds: Sequence[int],
+        *,
+        executor: str = "batched",
+        steps: int | None = None,
+    ) -> None:
+        from swarmbt.bt.runner import build_runner
+
+        if executor not in EXECUTORS:
+            raise ValueError(f"unknown executor {executor!r}; choose one of {EXECUTORS}")
+        self.scenario = scenario
+        self.executor = executor
+        self.cap = steps if steps is not None else scenario.steps
+        self.seeds = np.asarray(list(seeds), dtype=np.uint64)
+        self.worlds = len(self.seeds)
+        self.n = scenario.swarm.robots
+        self.rows = self.worlds * self.n
+        self.world_of = np.repeat(np.arange(self.worlds, dtype=np.intp), self.n)
+        self.local = np.tile(np.arange(self.n, dtype=np.intp), self.worlds)
+
+        self.food = food_positions(scenario, self.seeds)
+        self.pos, self.heading = start_poses(scenario, self.seeds)
+        self.physics = Physics(
+            self.pos,
+            arena_radius=scenario.world.arena_radius,
+            body_radius=scenario.swarm.body_radius,
+            substeps=scenario.swarm.substeps,
+        )
+        self.signals = SignalLayer(scenario)
+        self.machine = PhaseMachine.from_scenario(scenario)
+        self.world_info = WorldInfo(
+            signals=self.signals.kinds(),
+            roles=scenario.swarm.roles,
+            robots=self.n,
+            pullers=scenario.swarm.pullers,
+            phases=self.machine.names,
+        )
+        self.bb = Blackboard(self.rows)
+        for key, spec in (builtin_keys() | self.signals.keys()).items():
+            self.bb.declare(key, spec)
+        self.runners = []
+        for tree_name in self.machine.trees:
+            runner = build_runner(executor, trees[tree_name], rows=self.rows, tree_name=tree_name, world=self.world_info)
+            for key, spec in runner.blackboard_keys().items():
+                self.bb.declare(key, spec)
+            self.runners.append(runner)
+
+        self.bb["phase"][:] = self.machine.initial
+        self.bb["role"][:] = scenario.swarm.roles.index(scenario.swarm.initial_role)
+        self.bb["puller"][:] = self.local < scenario.swarm.pullers
+        self.messages: dict[str, np.ndarray] = {}
+        self.signals.compose(self.bb, self.messages, self.worlds, self.n)
+        self.step_count = 0
+        self.active = np.ones(self.worlds, dtype=bool)
+        self.end_step = np.zeros(self.worlds, dtype=np.int64)
+        self.metrics = Metrics(self.worlds, self.n, self.machine.names, self.machine.initial)
+        self.after_found = scenario.stop.after_found
+        self.last_ctx: TickContext | None = None
+
+    # -- the step pipeline ---------------------------------------------------------------------
+
+    def step(self) -> None:
+        """Advance every active world by one step (1 s of robot time)."""
+        t = self.step_count + 1
+        sw = self.scenario.swarm
+        active_rows = self.active[self.world_of]
+        # 1. sense
+        pairs = pairwise(self.pos, self.heading)
+        senses = sense(self.scenario, self.pos, self.heading, self.food, pairs,
+                       self.bb["puller"].reshape(self.worlds, self.n))
+        self.metrics.observe_food(t, senses.at_food, self.bb["phase"], self.active)
+        # 2. hear
+        radio = hear(pairs, comm_range=sw.comm_range, message_loss=sw.message_loss, seeds=self.seeds,
+                     step=t, messages=self.messages, world_of=self.world_of)
+        # 3. signals
+        self.signals.update(self.bb, senses, radio, active_rows)
+        # 4. decide
+        for key in ("cmd_x", "cmd_y", "force_x", "force_y"):
+            self.bb[key][active_rows] = 0.0
+        ctx = TickContext(
+            step=t, n=self.n, seeds=self.seeds, world_of=self.world_of, local=self.local, bb=self.bb,
+            senses=senses, radio=radio, hardware=sw, roles=sw.roles, signals=self.world_info.signals,
+        )
+        self.last_ctx = ctx
+        phase = self.bb["phase"]
+        for p, runner in enumerate(self.runners):
+            rows = np.flatnonzero(active_rows & (phase == p))
+            if len(rows):
+                runner.tick(ctx, rows)
+        # 5. switch
+        self._switch(ctx, np.flatnonzero(active_rows), t)
+        # 6. act
+        heading, speed = unicycle(self.bb["cmd_x"], self.bb["cmd_y"], self.heading.reshape(-1),
+                                  max_speed=sw.max_speed, max_turn=sw.max_turn)
+        self.heading = np.where(active_rows, heading, self.heading.reshape(-1)).reshape(self.worlds, self.n)
+        speed = governor(speed.reshape(self.worlds, self.n), self.heading, self.pos, pairs,
+                         body_radius=sw.body_radius, arena_radius=self.scenario.world.arena_radius,
+                         max_speed=sw.max_speed)
+        vel = np.stack([speed * np.cos(self.heading), speed * np.sin(self.heading)], axis=2)
+        self.physics.step(vel, self.active, self.pos)
+        # 7. broadcast
+        self.signals.compose(self.bb, self.messages, self.worlds, self.n)
+        # 8. record
+        self.step_count = t
+        self.end_step[self.active] = t
+        if self.after_found is not None:
+            found = self.metrics.time_found >= 0
+            self.active &= ~(found & (t >= self.metrics.time_found + self.after_found))
+        if t >= self.cap:
+            self.active[:] = False
+
+    def _switch(self, ctx: TickContext, rows: NDArray[np.intp], t: int) -> None:
+        if len(rows) == 0:
+            return
+        old = self.bb["phase"][rows]
+        new = self.machine.switches(self.bb, rows, t)
+        moved = new != old
+        if not moved.any():
+            return
+        moved_rows, moved_old, moved_new = rows[moved], old[moved], new[moved]
+        for p in np.unique(moved_old):
+            self.runners[int(p)].halt(ctx, moved_rows[moved_old == p])
+        self.bb["phase"][moved_rows] = moved_new
+        self.bb["phase_since"][moved_rows] = t
+        self.metrics.observe_switch(t, moved_rows, moved_new)
+
+    @property
+    def done(self) -> bool:
+        return not self.active.any()
+
+    def run(self, progress: Progress | None = None) -> list[RunResult]:
+        """Step until every world has stopped; one result per world, in seed order."""
+        while not self.done:
+            self.step()
+            if progress is not None:
+                progress(self.step_count, self.cap)
+        return self.results()
+
+    # -- results -------------------------------------------------------------------------------
+
+    def digest(self, w: int) -> str:
+        """Hex digest of world ``w``'s state: positions, headings and every blackboard column."""
+        h = hashlib.sha256()
+        h.update(np.ascontiguousarray(self.pos[w]).tobytes())
+        h.update(np.ascontiguousarray(self.heading[w]).tobytes())
+        rows = slice(w * self.n, (w + 1) * self.n)
+        for key in sorted(self.bb):
+            col = self.bb[key][rows]
+            h.update(key.encode())
+            h.update(str(col.dtype).encode())
+            h.update(np.ascontiguousarray(col).tobytes())
+        h.update(str(int(self.end_step[w])).encode())
+        return h.hexdigest()
+
+    def results(self) -> list[RunResult]:
+        out = []
+        delivered = self.bb["delivered"].reshape(self.worlds, self.n).sum(axis=1)
+        for w in range(self.worlds):
+            tf = int(self.metrics.time_found[w])
+            found = tf >= 0
+            end = int(self.end_step[w])
+            rate = None
+            if found:
+                rate = float(delivered[w]) / (end - tf) if end > tf else 0.0
+            fp = int(self.metrics.found_phase[w])
+            out.append(
+                RunResult(
+                    seed=int(self.seeds[w]),
+                    found=found,
+                    time_found=tf if found else None,
+                    returned=int(delivered[w]),
+                    return_rate=rate,
+                    found_in_phase=self.machine.names[fp] if fp >= 0 else None,
+                    phases={k: v.to_json() for k, v in self.metrics.phase_stats(w).items()},
+                    state_digest=self.digest(w),
+                    steps_run=end,
+                )
+            )
+        return out
+
+    def world_view(self, w: int) -> dict[str, Any]:
+        """Everything about world ``w`` a picture needs (global view; never given to robots)."""
+        rows = slice(w * self.n, (w + 1) * self.n)
+        return {
+            "positions": self.pos[w].copy(),
+            "headings": self.heading[w].copy(),
+            "food": self.food[w].copy(),
+            "blackboard": {k: self.bb[k][rows].copy() for k in self.bb},
+            "step": self.step_count,
+            "phases": self.machine.names,
+            "roles": self.scenario.swarm.roles,
+        }
+
+
+def run_seeds(
+    scenario: Scenario,
+    trees: Mapping[str, TreeSpec],
+    seeds: Sequence[int],
+    *,
+    executor: str = "batched",
+    steps: int | None = None,
+    progress: Progress | None = None,
+) -> list[RunResult]:
+    """Run one world per seed, in batches of at most ``MAX_BATCH`` worlds."""
+    seeds = list(seeds)
+    out: list[RunResult] = []
+    for start in range(0, len(seeds), MAX_BATCH):
+        chunk = seeds[start : start + MAX_BATCH]
+        sim = Simulation(scenario, trees, chunk, executor=executor, steps=steps)
+        out.extend(sim.run(progress))
+    return out
+
+
+def run_scenario(
+    scenario: LoadedScenario,
+    *,
+    seed: int | None = None,
+    runs: int = 1,
+    steps: int | None = None,
+    executor: str = "batched",
+    progress: Progress | None = None,
+) -> RunReport:
+    """Run ``runs`` worlds of a loaded scenario with seeds ``seed … seed + runs - 1``."""
+    first = scenario.model.seed if seed is None else seed
+    results = run_seeds(scenario.model, scenario.trees, range(first, first + runs), executor=executor,
+                        steps=steps, progress=progress)
+    return RunReport(scenario=scenario.model.name, runs=results, executor=executor)

@@ -1,0 +1,34 @@
+"""Pairwise geometry within each world, computed once per step and shared by senses and radio."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+@dataclass
+class Pairwise:
+    """Relative positions of every robot pair of each world, in each receiver's own frame.
+
+    Arrays are (worlds, n, n): entry [w, i, j] is robot j as seen by robot i.
+    """
+
+    dist: NDArray[np.float64]
+    dx: NDArray[np.float64]  # world frame: position of j minus position of i
+    dy: NDArray[np.float64]
+    rel_x: NDArray[np.float64]
+    rel_y: NDArray[np.float64]
+
+
+def pairwise(pos: NDArray[np.float64], heading: NDArray[np.float64]) -> Pairwise:
+    """Distances and receiver-frame offsets for positions (W, n, 2) and headings (W, n)."""
+    dx = pos[:, None, :, 0] - pos[:, :, None, 0]
+    dy = pos[:, None, :, 1] - pos[:, :, None, 1]
+    c = np.cos(heading)[:, :, None]
+    s = np.sin(heading)[:, :, None]
+    rel_x = c * dx + s * dy
+    rel_y = c * dy - s * dx
+    dist = np.sqrt(dx * dx + dy * dy)
+    return Pairwise(dist=dist, dx=dx, dy=dy, rel_x=rel_x, rel_y=rel_y)

@@ -1,0 +1,56 @@
+"""Where things start: the food source and the robots' starting cluster around the nest.
+
+All robots start as a tight hexagonal cluster around the nest (the paper: "all robots start ...
+clustered around the nest"), rotated by a random angle per world and with random headings, drawn
+from the world's seed so that a world's start never depends on the batch it runs in.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from swarmbt import rng
+from swarmbt.scenario.model import Scenario
+
+_FOOD = rng.stream_id("layout/food")
+_ROTATE = rng.stream_id("layout/rotate")
+_HEADING = rng.stream_id("layout/heading")
+
+
+def food_positions(scenario: Scenario, seeds: NDArray[np.uint64]) -> NDArray[np.float64]:
+    """(worlds, 2): the food centre of each world."""
+    food = scenario.world.food
+    if food.bearing == "random":
+        bearing = 2.0 * np.pi * rng.uniform(seeds, 0, _FOOD, 0)
+    else:
+        bearing = np.full(len(seeds), float(food.bearing))
+    return np.stack([food.distance * np.cos(bearing), food.distance * np.sin(bearing)], axis=1)
+
+
+def hex_cluster(n: int, spacing: float) -> NDArray[np.float64]:
+    """The ``n`` points of a hexagonal lattice nearest the origin (ties broken by angle)."""
+    rings = int(np.ceil(np.sqrt(n))) + 2
+    pts = []
+    for i in range(-rings, rings + 1):
+        for j in range(-rings, rings + 1):
+            pts.append((spacing * (i + 0.5 * j), spacing * (np.sqrt(3.0) / 2.0) * j))
+    arr = np.asarray(pts, dtype=np.float64)
+    r = np.round(np.hypot(arr[:, 0], arr[:, 1]), 9)
+    ang = np.round(np.arctan2(arr[:, 1], arr[:, 0]), 9)
+    order = np.lexsort((ang, r))
+    return arr[order[:n]]
+
+
+def start_poses(scenario: Scenario, seeds: NDArray[np.uint64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Positions (worlds, n, 2) and headings (worlds, n) at step 0."""
+    n = scenario.swarm.robots
+    base = hex_cluster(n, scenario.swarm.start_spacing)
+    theta = 2.0 * np.pi * rng.uniform(seeds, 0, _ROTATE, 0)  # (W,)
+    c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
+    x = c * base[None, :, 0] - s * base[None, :, 1]
+    y = s * base[None, :, 0] + c * base[None, :, 1]
+    pos = np.stack([x, y], axis=2)
+    robots = np.arange(n, dtype=np.uint64)
+    heading = 2.0 * np.pi * rng.uniform(seeds[:, None], 0, _HEADING, robots[None, :]) - np.pi
+    return pos, heading

@@ -1,0 +1,73 @@
+"""Per-world measurements from the global view: when food was found, how much came home, and when
+each robot switched phase. Nothing recorded here is ever fed back to a robot."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+@dataclass
+class PhaseStats:
+    """When robots entered one phase: the first and last robot's step, and how many robots did."""
+
+    first: int | None
+    last: int | None
+    robots: int
+
+    @property
+    def spread(self) -> int | None:
+        return None if self.first is None or self.last is None else self.last - self.first
+
+    def to_json(self) -> dict[str, Any]:
+        return {"first": self.first, "last": self.last, "spread": self.spread, "robots": self.robots}
+
+
+class Metrics:
+    """Accumulates measurements for every world of a batch, step by step."""
+
+    def __init__(self, worlds: int, n: int, phases: tuple[str, ...], initial: int) -> None:
+        self.n = n
+        self.phases = phases
+        self.time_found = np.full(worlds, -1, dtype=np.int64)
+        self.found_phase = np.full(worlds, -1, dtype=np.int64)
+        p = len(phases)
+        self.first = np.full((worlds, p), -1, dtype=np.int64)
+        self.last = np.full((worlds, p), -1, dtype=np.int64)
+        self.entered = np.zeros((worlds, p, n), dtype=bool)
+        self.first[:, initial] = 0
+        self.last[:, initial] = 0
+        self.entered[:, initial, :] = True
+
+    def observe_food(
+        self, step: int, at_food: NDArray[np.bool_], phase: NDArray[np.int16], active: NDArray[np.bool_]
+    ) -> None:
+        """Record the first step any robot of a world touches the food, and that robot's phase."""
+        touching = at_food.reshape(-1, self.n)
+        new = active & (self.time_found < 0) & touching.any(axis=1)
+        for w in np.flatnonzero(new):
+            self.time_found[w] = step
+            first_robot = int(np.flatnonzero(touching[w])[0])
+            self.found_phase[w] = int(phase[w * self.n + first_robot])
+
+    def observe_switch(self, step: int, rows: NDArray[np.intp], new_phase: NDArray[np.int16]) -> None:
+        """Record robots ``rows`` entering phases ``new_phase`` at ``step``."""
+        worlds, robots = np.divmod(rows, self.n)
+        for w, r, p in zip(worlds.tolist(), robots.tolist(), new_phase.tolist(), strict=True):
+            if self.first[w, p] < 0:
+                self.first[w, p] = step
+            self.last[w, p] = step
+            self.entered[w, p, r] = True
+
+    def phase_stats(self, w: int) -> dict[str, PhaseStats]:
+        out = {}
+        for p, name in enumerate(self.phases):
+            first = int(self.first[w, p])
+            last = int(self.last[w, p])
+            out[name] = PhaseStats(
+                first if first >= 0 else None, last if last >= 0 else None, int(self.entered[w, p].sum())
+            )
+        return out

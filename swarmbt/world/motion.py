@@ -1,0 +1,68 @@
+"""Unicycle motion: a requested velocity in the robot's frame becomes a bounded turn and a speed.
+
+Nodes ask for a velocity (``cmd_x`` ahead, ``cmd_y`` to the left, metres per step). A robot can
+turn at most ``max_turn`` radians in a step and drives only forwards: it first turns toward the
+requested direction, then drives at the requested speed (capped at ``max_speed``) scaled by how well
+it now faces that direction. A robot asked to go backwards turns on the spot.
+
+Below every tree sits a reflex, as on real swarm robots whose firmware stops the wheels when the
+proximity sensors fire: :func:`governor` caps each robot's forward speed so that it cannot close
+more than half the gap to any body in front of it, or more than the gap to the wall, in one step.
+It uses only what the robot's own proximity sensors measure (the range and direction of bodies
+within a few centimetres), and it keeps bodies from overlapping far better than discrete contact
+detection alone could at 1 s steps.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from swarmbt.world.geometry import Pairwise
+
+
+def unicycle(
+    cmd_x: NDArray[np.float64],
+    cmd_y: NDArray[np.float64],
+    heading: NDArray[np.float64],
+    *,
+    max_speed: float,
+    max_turn: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """New headings and forward speeds (m/step) for every row."""
+    want = np.arctan2(cmd_y, cmd_x)
+    mag = np.sqrt(cmd_x * cmd_x + cmd_y * cmd_y)
+    moving = mag > 1e-12
+    turn = np.where(moving, np.clip(want, -max_turn, max_turn), 0.0)
+    new_heading = heading + turn
+    new_heading = np.where(new_heading > np.pi, new_heading - 2 * np.pi, new_heading)
+    new_heading = np.where(new_heading <= -np.pi, new_heading + 2 * np.pi, new_heading)
+    speed = np.minimum(mag, max_speed) * np.maximum(np.cos(want - turn), 0.0)
+    speed = np.where(moving, speed, 0.0)
+    return new_heading, speed
+
+
+def governor(
+    speed: NDArray[np.float64],
+    heading: NDArray[np.float64],
+    pos: NDArray[np.float64],
+    pairs: Pairwise,
+    *,
+    body_radius: float,
+    arena_radius: float,
+    max_speed: float,
+) -> NDArray[np.float64]:
+    """Cap forward speeds (worlds, n) so no robot drives into a body ahead or into the wall."""
+    ux = np.cos(heading)[:, :, None]
+    uy = np.sin(heading)[:, :, None]
+    safe = np.where(pairs.dist > 0, pairs.dist, 1.0)
+    closing = (ux * pairs.dx + uy * pairs.dy) / safe  # cosine of the angle to each other robot
+    gap = pairs.dist - 2.0 * body_radius
+    near = (closing > 1e-9) & (gap < 2.0 * max_speed + body_radius) & (pairs.dist > 0)
+    limit = np.where(near, np.maximum(gap, 0.0) / (2.0 * np.where(near, closing, 1.0)), np.inf)
+    cap = limit.min(axis=2)
+    d = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)
+    outward = (np.cos(heading) * pos[:, :, 0] + np.sin(heading) * pos[:, :, 1]) / np.where(d > 0, d, 1.0)
+    wall_gap = np.maximum(arena_radius - body_radius - d, 0.0)
+    cap = np.minimum(cap, np.where(outward > 1e-9, wall_gap / np.where(outward > 1e-9, outward, 1.0), np.inf))
+    return np.minimum(speed, cap)

@@ -1,0 +1,147 @@
+"""Rigid-body collisions through pymunk: one ``pymunk.Space`` per world.
+
+One space per world (rather than one space holding every world, far apart) keeps each world's
+contact solving independent of what else is in the batch, which is what makes a world's trajectory
+identical whether it runs alone or as one of a hundred. Velocities go in and positions come out in
+bulk through ``pymunk.batch``.
+
+Robots are velocity-controlled discs with infinite moment of inertia: collisions push them but never
+spin them (their heading is the unicycle's, kept outside pymunk). The arena wall is a ring of static
+segments whose inner edge lies on ``arena_radius``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymunk
+import pymunk.batch as pb
+from numpy.typing import NDArray
+
+WALL_SEGMENTS = 192
+WALL_THICKNESS = 0.02
+
+
+class Physics:
+    """Bodies of every world of a batch; :meth:`step` advances the worlds flagged active."""
+
+    def __init__(
+        self,
+        positions: NDArray[np.float64],
+        *,
+        arena_radius: float,
+        body_radius: float,
+        substeps: int,
+    ) -> None:
+        self.worlds, self.n, _ = positions.shape
+        self.substeps = substeps
+        self.body_radius = body_radius
+        self.spaces: list[pymunk.Space] = []
+        self._vel_flags = pb.BodyFields.VELOCITY
+        self._pos_flags = pb.BodyFields.POSITION
+        self._force_flags = pb.BodyFields.FORCE
+        self._out = pb.Buffer()
+        slots: list[NDArray[np.intp]] = []  # native body slot of each robot
+        records: list[int] = []  # bodies pymunk reports (robots plus the static body)
+        for w in range(self.worlds):
+            space, w_slots, w_records = self._make_space(positions[w], arena_radius, body_radius)
+            self.spaces.append(space)
+            slots.append(w_slots)
+            records.append(w_records)
+        if len(set(records)) > 1:
+            raise RuntimeError("worlds of one batch must hold the same bodies")
+        self._records = records[0] if records else 0
+        self._slots = np.stack(slots) if slots else np.zeros((0, self.n), dtype=np.intp)
+        self._world_idx = np.arange(self.worlds)[:, None]
+        self._cmd = np.zeros((self.worlds, self._records, 2), dtype=np.float64)
+        self._start = np.zeros((self.worlds, self._records, 4), dtype=np.float64)
+        self._in = pb.Buffer()
+        self._start_flags = pb.BodyFields.VELOCITY | pb.BodyFields.FORCE
+        layout = pb.get_body_layout(self._start_flags)
+        if layout[pb.BodyFields.VELOCITY][0] != 0 or layout[pb.BodyFields.FORCE][0] != 2:
+            raise RuntimeError("unexpected pymunk.batch layout for velocity and force")
+
+    def _make_space(
+        self, positions: NDArray[np.float64], arena_radius: float, body_radius: float
+    ) -> tuple[pymunk.Space, NDArray[np.intp], int]:
+        space = pymunk.Space()
+        space.iterations = 10
+        space.damping = 0.0  # velocity comes from the motor force alone (see step)
+        space.collision_slop = 0.05 * body_radius
+        space.collision_bias = pow(1.0 - 0.5, 60.0)
+        ring = arena_radius + WALL_THICKNESS / 2.0
+        # chord midpoints sit slightly inside the circle; push vertices out so the inner edge never
+        # comes closer than arena_radius
+        ring /= math.cos(math.pi / WALL_SEGMENTS)
+        for k in range(WALL_SEGMENTS):
+            a0 = 2.0 * math.pi * k / WALL_SEGMENTS
+            a1 = 2.0 * math.pi * (k + 1) / WALL_SEGMENTS
+            seg = pymunk.Segment(
+                space.static_body,
+                (ring * math.cos(a0), ring * math.sin(a0)),
+                (ring * math.cos(a1), ring * math.sin(a1)),
+                WALL_THICKNESS / 2.0,
+            )
+            seg.friction = 0.0
+            seg.elasticity = 0.0
+            space.add(seg)
+        ids = []
+        for i in range(positions.shape[0]):
+            body = pymunk.Body(1.0, math.inf)
+            body.position = (float(positions[i, 0]), float(positions[i, 1]))
+            shape = pymunk.Circle(body, body_radius)
+            shape.friction = 0.0
+            shape.elasticity = 0.0
+            space.add(body, shape)
+            ids.append(body.id)
+        buf = pb.Buffer()
+        pb.get_space_bodies(space, pb.BodyFields.BODY_ID, buf)
+        native = np.frombuffer(buf.int_buf(), dtype=np.uintp)
+        # pymunk reports bodies in its own order, the static body among them: map robots to slots
+        slot_of = {int(b): k for k, b in enumerate(native)}
+        slots = np.asarray([slot_of[int(b)] for b in ids], dtype=np.intp)
+        return space, slots, len(native)
+
+    def positions(self, w: int) -> NDArray[np.float64]:
+        """(n, 2) positions of world ``w`` in robot order."""
+        self._out.clear()
+        pb.get_space_bodies(self.spaces[w], self._pos_flags, self._out)
+        pos = np.frombuffer(self._out.float_buf(), dtype=np.float64).reshape(self._records, 2)
+        return pos[self._slots[w]]
+
+    def step(self, velocities: NDArray[np.float64], active: NDArray[np.bool_], out: NDArray[np.float64]) -> None:
+        """Advance active worlds by one 1 s step toward velocities (worlds, n, 2); positions into ``out``.
+
+        Chipmunk integrates positions *before* it solves contacts, so a velocity written straight
+        into a body moves it unconstrained for a whole sub-step. The first sub-step does start from
+        the commanded velocity (the motion governor has already made it safe, and a robot must not
+        coast on last step's velocity); in every sub-step the motor is a force that, with the
+        space's damping at 0, sets the velocity to the command during velocity integration, after
+        which the contact solver removes whatever would push a body into another or into the wall.
+        """
+        dt = 1.0 / self.substeps
+        cmd = self._cmd
+        cmd[self._world_idx, self._slots] = velocities
+        start = self._start
+        start[:, :, 0:2] = cmd
+        start[:, :, 2:4] = cmd / dt
+        force = cmd / dt
+        buf = self._in
+        worlds = np.flatnonzero(active)
+        got = self._out
+        got.clear()
+        for w in worlds:
+            space = self.spaces[w]
+            buf.set_float_buf(start[w])
+            pb.set_space_bodies(space, self._start_flags, buf)
+            space.step(dt)
+            if self.substeps > 1:
+                buf.set_float_buf(force[w])
+                for _ in range(self.substeps - 1):
+                    pb.set_space_bodies(space, self._force_flags, buf)
+                    space.step(dt)
+            pb.get_space_bodies(space, self._pos_flags, got)  # appends: one read for all worlds
+        if len(worlds):
+            raw = np.frombuffer(got.float_buf(), dtype=np.float64).reshape(len(worlds), self._records, 2)
+            out[worlds] = raw[np.arange(len(worlds))[:, None], self._slots[worlds]]

@@ -1,0 +1,55 @@
+"""Proximity sensors: at the nest, at the food, obstacle ahead; and the pullers' compass.
+
+These are the only facts about the world a robot perceives directly (the paper's "sensors for
+nest, food, and obstacles in direct proximity"). A robot touches the nest or food when its body
+overlaps the disc. An obstacle is ahead when another robot's body, or the wall, is within
+``OBSTACLE_GAP`` body radii of its own body, within ``OBSTACLE_CONE`` of straight ahead.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from swarmbt.bt.context import Senses
+from swarmbt.scenario.model import Scenario
+from swarmbt.world.geometry import Pairwise
+
+OBSTACLE_GAP = 1.0  # body radii of free space that still counts as "obstacle ahead"
+OBSTACLE_CONE = np.pi / 4  # half-angle of the forward sensing cone
+
+
+def sense(
+    scenario: Scenario,
+    pos: NDArray[np.float64],
+    heading: NDArray[np.float64],
+    food: NDArray[np.float64],
+    pairs: Pairwise,
+    puller: NDArray[np.bool_],
+) -> Senses:
+    """Senses for every row (worlds × n flattened)."""
+    r = scenario.swarm.body_radius
+    d_nest = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)
+    at_nest = d_nest <= scenario.world.nest.radius + r
+    fx = pos[:, :, 0] - food[:, None, 0]
+    fy = pos[:, :, 1] - food[:, None, 1]
+    at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.food.radius + r
+
+    reach = (2.0 + OBSTACLE_GAP) * r
+    cone = np.cos(OBSTACLE_CONE)
+    n = pos.shape[1]
+    near = (pairs.dist <= reach) & (pairs.rel_x >= cone * pairs.dist)
+    near &= ~np.eye(n, dtype=bool)[None]
+    robot_ahead = near.any(axis=2)
+    # the wall: outward radial direction within the cone and within reach of the body's edge
+    gap = scenario.world.arena_radius - d_nest
+    safe = np.where(d_nest > 0, d_nest, 1.0)
+    outward = (np.cos(heading) * pos[:, :, 0] + np.sin(heading) * pos[:, :, 1]) / safe
+    wall_ahead = (gap <= (1.0 + OBSTACLE_GAP) * r) & (outward >= cone)
+    compass = np.where(puller, heading, np.nan)
+    return Senses(
+        at_nest=at_nest.reshape(-1),
+        at_food=at_food.reshape(-1),
+        obstacle_ahead=(robot_ahead | wall_ahead).reshape(-1),
+        compass=compass.reshape(-1),
+    )
