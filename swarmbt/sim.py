@@ -38,6 +38,7 @@ EXECUTORS = ("batched", "py_trees")
 MAX_BATCH = 256  # worlds per batch; larger requests run as several batches (results are identical)
 
 Progress = Callable[[int, int], None]
+RunnerFactory = Callable[..., Any]  # (executor, spec, *, rows, tree_name, world) -> TreeRunner
 
 
 def builtin_keys() -> dict[str, KeySpec]:
@@ -67,9 +68,12 @@ class Simulation:
         *,
         executor: str = "batched",
         steps: int | None = None,
+        runner_factory: RunnerFactory | None = None,
     ) -> None:
-        from swarmbt.bt.runner import build_runner
+        if runner_factory is None:
+            from swarmbt.bt.runner import build_runner
 
+            runner_factory = build_runner
         if executor not in EXECUTORS:
             raise ValueError(f"unknown executor {executor!r}; choose one of {EXECUTORS}")
         self.scenario = scenario
@@ -104,7 +108,9 @@ class Simulation:
             self.bb.declare(key, spec)
         self.runners = []
         for tree_name in self.machine.trees:
-            runner = build_runner(executor, trees[tree_name], rows=self.rows, tree_name=tree_name, world=self.world_info)
+            runner = runner_factory(
+                executor, trees[tree_name], rows=self.rows, tree_name=tree_name, world=self.world_info
+            )
             for key, spec in runner.blackboard_keys().items():
                 self.bb.declare(key, spec)
             self.runners.append(runner)
@@ -119,6 +125,8 @@ class Simulation:
         self.end_step = np.zeros(self.worlds, dtype=np.int64)
         self.metrics = Metrics(self.worlds, self.n, self.machine.names, self.machine.initial)
         self.after_found = scenario.stop.after_found
+        # pairs this close are what proximity sensing and the motion governor look at
+        self.near_range = 3.5 * scenario.swarm.body_radius + 2.0 * scenario.swarm.max_speed
         self.last_ctx: TickContext | None = None
 
     # -- the step pipeline ---------------------------------------------------------------------
@@ -129,7 +137,7 @@ class Simulation:
         sw = self.scenario.swarm
         active_rows = self.active[self.world_of]
         # 1. sense
-        pairs = pairwise(self.pos, self.heading)
+        pairs = pairwise(self.pos, self.heading, self.near_range)
         senses = sense(self.scenario, self.pos, self.heading, self.food, pairs,
                        self.bb["puller"].reshape(self.worlds, self.n))
         self.metrics.observe_food(t, senses.at_food, self.bb["phase"], self.active)

@@ -52,15 +52,22 @@ def governor(
     arena_radius: float,
     max_speed: float,
 ) -> NDArray[np.float64]:
-    """Cap forward speeds (worlds, n) so no robot drives into a body ahead or into the wall."""
-    ux = np.cos(heading)[:, :, None]
-    uy = np.sin(heading)[:, :, None]
-    safe = np.where(pairs.dist > 0, pairs.dist, 1.0)
-    closing = (ux * pairs.dx + uy * pairs.dy) / safe  # cosine of the angle to each other robot
-    gap = pairs.dist - 2.0 * body_radius
-    near = (closing > 1e-9) & (gap < 2.0 * max_speed + body_radius) & (pairs.dist > 0)
-    limit = np.where(near, np.maximum(gap, 0.0) / (2.0 * np.where(near, closing, 1.0)), np.inf)
-    cap = limit.min(axis=2)
+    """Cap forward speeds (worlds, n) so no robot drives into a body ahead or into the wall.
+
+    Needs ``pairs.near`` to hold every pair closer than 3 body radii + 2 × max_speed.
+    """
+    if pairs.near_range < 3.0 * body_radius + 2.0 * max_speed:
+        raise ValueError("pairwise near_range too short for the motion governor")
+    cap = np.full(speed.shape, np.inf)
+    w, i, j = pairs.near
+    if len(w):
+        h = heading[w, i]
+        d = pairs.dist[w, i, j]
+        closing = (np.cos(h) * pairs.dx[w, i, j] + np.sin(h) * pairs.dy[w, i, j]) / d
+        gap = np.maximum(d - 2.0 * body_radius, 0.0)
+        ahead = closing > 1e-9
+        limit = gap[ahead] / (2.0 * closing[ahead])
+        np.minimum.at(cap, (w[ahead], i[ahead]), limit)
     d = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)
     outward = (np.cos(heading) * pos[:, :, 0] + np.sin(heading) * pos[:, :, 1]) / np.where(d > 0, d, 1.0)
     wall_gap = np.maximum(arena_radius - body_radius - d, 0.0)

@@ -13,6 +13,8 @@ segments whose inner edge lies on ``arena_radius``.
 from __future__ import annotations
 
 import math
+import time
+from typing import Any
 
 import numpy as np
 import pymunk
@@ -42,6 +44,8 @@ class Physics:
         self._pos_flags = pb.BodyFields.POSITION
         self._force_flags = pb.BodyFields.FORCE
         self._out = pb.Buffer()
+        self.floor_seconds = 0.0  # time spent inside pymunk's own step (the benchmark's floor)
+        self.timed = False
         slots: list[NDArray[np.intp]] = []  # native body slot of each robot
         records: list[int] = []  # bodies pymunk reports (robots plus the static body)
         for w in range(self.worlds):
@@ -56,11 +60,24 @@ class Physics:
         self._world_idx = np.arange(self.worlds)[:, None]
         self._cmd = np.zeros((self.worlds, self._records, 2), dtype=np.float64)
         self._start = np.zeros((self.worlds, self._records, 4), dtype=np.float64)
-        self._in = pb.Buffer()
-        self._start_flags = pb.BodyFields.VELOCITY | pb.BodyFields.FORCE
-        layout = pb.get_body_layout(self._start_flags)
+        self._force = np.zeros((self.worlds, self._records, 2), dtype=np.float64)
+        # one spare record: Chipmunk's array push grows the array when it becomes full, and this
+        # memory belongs to NumPy, so it must never fill
+        self._pos_store = np.zeros((self.worlds, self._records + 1, 2), dtype=np.float64)
+        self._pos = self._pos_store[:, : self._records]
+        layout = pb.get_body_layout(pb.BodyFields.VELOCITY | pb.BodyFields.FORCE)
         if layout[pb.BodyFields.VELOCITY][0] != 0 or layout[pb.BodyFields.FORCE][0] != 2:
             raise RuntimeError("unexpected pymunk.batch layout for velocity and force")
+        self._driver: _PublicDriver | _DirectDriver
+        try:
+            self._driver = _DirectDriver(self)
+        except (ImportError, AttributeError):  # a pymunk without these internals: same maths, slower
+            self._driver = _PublicDriver(self)
+
+    def _timed_step(self, step: Any, dt: float) -> None:
+        t0 = time.perf_counter()
+        step(dt)
+        self.floor_seconds += time.perf_counter() - t0
 
     def _make_space(
         self, positions: NDArray[np.float64], arena_radius: float, body_radius: float
@@ -123,25 +140,108 @@ class Physics:
         dt = 1.0 / self.substeps
         cmd = self._cmd
         cmd[self._world_idx, self._slots] = velocities
-        start = self._start
-        start[:, :, 0:2] = cmd
-        start[:, :, 2:4] = cmd / dt
-        force = cmd / dt
-        buf = self._in
+        self._start[:, :, 0:2] = cmd
+        np.multiply(cmd, 1.0 / dt, out=self._start[:, :, 2:4])
+        np.multiply(cmd, 1.0 / dt, out=self._force)
         worlds = np.flatnonzero(active)
-        got = self._out
-        got.clear()
-        for w in worlds:
-            space = self.spaces[w]
-            buf.set_float_buf(start[w])
-            pb.set_space_bodies(space, self._start_flags, buf)
-            space.step(dt)
-            if self.substeps > 1:
-                buf.set_float_buf(force[w])
-                for _ in range(self.substeps - 1):
-                    pb.set_space_bodies(space, self._force_flags, buf)
-                    space.step(dt)
-            pb.get_space_bodies(space, self._pos_flags, got)  # appends: one read for all worlds
+        self._driver.step(worlds.tolist(), dt, self.substeps, self)
         if len(worlds):
-            raw = np.frombuffer(got.float_buf(), dtype=np.float64).reshape(len(worlds), self._records, 2)
+            raw = self._pos[worlds]
             out[worlds] = raw[np.arange(len(worlds))[:, None], self._slots[worlds]]
+
+
+class _PublicDriver:
+    """Steps worlds through pymunk's public ``pymunk.batch`` API."""
+
+    def __init__(self, physics: Physics) -> None:
+        self.buf = pb.Buffer()
+        self.got = pb.Buffer()
+        self.start_flags = pb.BodyFields.VELOCITY | pb.BodyFields.FORCE
+        self.force_flags = pb.BodyFields.FORCE
+        self.pos_flags = pb.BodyFields.POSITION
+
+    def step(self, worlds: list[int], dt: float, substeps: int, ph: Physics) -> None:
+        for w in worlds:
+            space = ph.spaces[w]
+            self.buf.set_float_buf(ph._start[w])
+            pb.set_space_bodies(space, self.start_flags, self.buf)
+            ph._timed_step(space.step, dt)
+            if substeps > 1:
+                self.buf.set_float_buf(ph._force[w])
+                for _ in range(substeps - 1):
+                    pb.set_space_bodies(space, self.force_flags, self.buf)
+                    ph._timed_step(space.step, dt)
+            self.got.clear()
+            pb.get_space_bodies(space, self.pos_flags, self.got)
+            ph._pos[w] = np.frombuffer(self.got.float_buf(), dtype=np.float64).reshape(ph._records, 2)
+
+
+class _DirectDriver:
+    """Steps worlds by calling the C functions ``pymunk.batch`` and ``Space.step`` wrap.
+
+    Same functions, same order, same results as :class:`_PublicDriver`, without several Python
+    calls per world per sub-step: the per-world float arrays are NumPy memory handed to Chipmunk
+    once, at construction. Used when this pymunk exposes those functions (checked at start-up).
+    """
+
+    def __init__(self, physics: Physics) -> None:
+        from pymunk._chipmunk import ffi, lib
+
+        self.lib = lib
+        self.setter = ffi.addressof(lib, "pmSpaceBodySetIteratorFuncBatched")
+        self.getter = ffi.addressof(lib, "pmSpaceBodyGetIteratorFuncBatched")
+        self.keep: list[Any] = []
+        self.ptrs = [sp._space for sp in physics.spaces]
+        self.start_data, self.force_data, self.pos_data = [], [], []
+        self.start_arr, self.force_arr, self.pos_arr = [], [], []
+        flags = {
+            "start": (pb.BodyFields.VELOCITY | pb.BodyFields.FORCE).value,
+            "force": pb.BodyFields.FORCE.value,
+            "pos": pb.BodyFields.POSITION.value,
+        }
+        for w in range(physics.worlds):
+            for name, array, datas, arrs in (
+                ("start", physics._start[w], self.start_data, self.start_arr),
+                ("force", physics._force[w], self.force_data, self.force_arr),
+                ("pos", physics._pos_store[w], self.pos_data, self.pos_arr),
+            ):
+                cbuf = ffi.from_buffer("cpFloat[]", array)
+                farr = ffi.new("pmFloatArray *")
+                farr.arr = cbuf
+                farr.max = len(cbuf)
+                farr.num = 0
+                iarr = lib.pmIntArrayNew(0)
+                data = ffi.new("pmBatchedData *")
+                data.fields = flags[name]
+                data.floatArray = farr
+                data.intArray = iarr
+                self.keep.extend([cbuf, farr, iarr])
+                datas.append(data)
+                arrs.append(farr)
+
+    def step(self, worlds: list[int], dt: float, substeps: int, ph: Physics) -> None:
+        lib = self.lib
+        each, setter, getter, step = lib.cpSpaceEachBody, self.setter, self.getter, lib.cpSpaceStep
+        timed = ph.timed
+        clock = time.perf_counter
+        for w in worlds:
+            ptr = self.ptrs[w]
+            self.start_arr[w].num = 0
+            each(ptr, setter, self.start_data[w])
+            if timed:
+                t0 = clock()
+                step(ptr, dt)
+                ph.floor_seconds += clock() - t0
+            else:
+                step(ptr, dt)
+            for _ in range(substeps - 1):
+                self.force_arr[w].num = 0
+                each(ptr, setter, self.force_data[w])
+                if timed:
+                    t0 = clock()
+                    step(ptr, dt)
+                    ph.floor_seconds += clock() - t0
+                else:
+                    step(ptr, dt)
+            self.pos_arr[w].num = 0
+            each(ptr, getter, self.pos_data[w])

@@ -36,11 +36,15 @@ def sense(
     at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.food.radius + r
 
     reach = (2.0 + OBSTACLE_GAP) * r
+    if pairs.near_range < reach:
+        raise ValueError("pairwise near_range too short for the obstacle sensor")
     cone = np.cos(OBSTACLE_CONE)
-    n = pos.shape[1]
-    near = (pairs.dist <= reach) & (pairs.rel_x >= cone * pairs.dist)
-    near &= ~np.eye(n, dtype=bool)[None]
-    robot_ahead = near.any(axis=2)
+    robot_ahead = np.zeros(pos.shape[:2], dtype=bool)
+    w, i, j = pairs.near
+    if len(w):
+        d = pairs.dist[w, i, j]
+        hit = (d <= reach) & (pairs.rel_x[w, i, j] >= cone * d)
+        robot_ahead[w[hit], i[hit]] = True
     # the wall: outward radial direction within the cone and within reach of the body's edge
     gap = scenario.world.arena_radius - d_nest
     safe = np.where(d_nest > 0, d_nest, 1.0)

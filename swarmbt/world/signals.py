@@ -131,16 +131,20 @@ class SignalLayer:
         code = self.roles.index(role)
         if kind == "is":
             return bb["role"] == code
-        sent = radio.messages["role"][radio.world_of]
-        return (radio.heard & (sent == code)).any(axis=1)
+        worlds, n = radio.messages["role"].shape
+        sent = radio.messages["role"] == code
+        return (radio.heard.reshape(worlds, n, n) & sent[:, None, :]).any(axis=2).reshape(-1)
 
     def update(self, bb: Blackboard, senses: Senses, radio: Radio, active: NDArray[np.bool_]) -> None:
         """Recompute every signal of the active rows from what they heard this step."""
         role = bb["role"]
+        worlds, n = radio.messages["role"].shape
+        heard3 = radio.heard.reshape(worlds, n, n)
+        big = np.int32(np.iinfo(np.int32).max)
         for g in self.gradients:
-            heard = _heard_values(radio, g.name)
-            big = np.iinfo(np.int32).max
-            least = np.where(heard > 0, heard, big).min(axis=1)
+            sent = radio.messages[g.name]
+            sent = np.where(sent > 0, sent, big)[:, None, :]
+            least = np.where(heard3, sent, big).min(axis=2).reshape(-1)
             value = np.where(least < big, least + 1, 0).astype(np.int32)
             source = np.zeros(bb.rows, dtype=bool)
             for name in g.sources:
@@ -156,7 +160,7 @@ class SignalLayer:
             np.copyto(zf, np.where(zero, zf + 1, 0), where=active)
             np.copyto(nzf, np.where(zero, 0, nzf + 1), where=active)
         for f in self.floods:
-            got = _heard_values(radio, f.name).any(axis=1)
+            got = (heard3 & radio.messages[f.name][:, None, :]).any(axis=2).reshape(-1)
             col = bb[f.name]
             np.copyto(col, col | got, where=active)
 
@@ -174,7 +178,3 @@ class SignalLayer:
 
 
 
-
-def _heard_values(radio: Radio, key: str) -> np.ndarray:
-    sent = radio.messages[key][radio.world_of]
-    return np.where(radio.heard, sent, np.zeros((), dtype=sent.dtype))
