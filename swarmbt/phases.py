@@ -33,9 +33,9 @@ def compile_condition(cond: Condition) -> Test:
         if cond.above is not None:
             v = cond.above
             return lambda bb, rows, step: bb[s][rows] > v
-        v = cond.below
-        assert v is not None
-        return lambda bb, rows, step: bb[s][rows] < v
+        below = cond.below
+        assert below is not None
+        return lambda bb, rows, step: bb[s][rows] < below
     if cond.flood is not None:
         f = cond.flood
         return lambda bb, rows, step: bb[f][rows].astype(bool)

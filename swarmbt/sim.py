@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from swarmbt.bt.context import Blackboard, KeySpec, TickContext
 from swarmbt.bt.node import WorldInfo
+from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.phases import PhaseMachine
 from swarmbt.results import RunReport, RunResult
 from swarmbt.scenario.model import Scenario
@@ -63,19 +64,22 @@ class Simulation:
     def __init__(
         self,
         scenario: Scenario,
-        trees: Mapping[str, TreeSpec],
+        trees: Mapping[str, TreeSpec | None],
         seeds: Sequence[int],
         *,
         executor: str = "batched",
         steps: int | None = None,
         runner_factory: RunnerFactory | None = None,
     ) -> None:
+        factory: RunnerFactory
         if runner_factory is None:
             from swarmbt.bt.runner import build_runner
 
-            runner_factory = build_runner
+            factory = build_runner
+        else:
+            factory = runner_factory
         if executor not in EXECUTORS:
-            raise ValueError(f"unknown executor {executor!r}; choose one of {EXECUTORS}")
+            raise ScenarioError(f"unknown executor '{executor}'", hint=did_you_mean(executor, EXECUTORS))
         self.scenario = scenario
         self.executor = executor
         self.cap = steps if steps is not None else scenario.steps
@@ -108,7 +112,7 @@ class Simulation:
             self.bb.declare(key, spec)
         self.runners = []
         for tree_name in self.machine.trees:
-            runner = runner_factory(
+            runner = factory(
                 executor, trees[tree_name], rows=self.rows, tree_name=tree_name, world=self.world_info
             )
             for key, spec in runner.blackboard_keys().items():
@@ -117,7 +121,8 @@ class Simulation:
 
         self.bb["phase"][:] = self.machine.initial
         self.bb["role"][:] = scenario.swarm.roles.index(scenario.swarm.initial_role)
-        self.bb["puller"][:] = self.local < scenario.swarm.pullers
+        # the pullers are the last robots, on the rim of the start cluster (robot 0 sits on the nest)
+        self.bb["puller"][:] = self.local >= self.n - scenario.swarm.pullers
         self.messages: dict[str, np.ndarray] = {}
         self.signals.compose(self.bb, self.messages, self.worlds, self.n)
         self.step_count = 0

@@ -69,21 +69,21 @@ class Node:
 
     # -- lifecycle -------------------------------------------------------------------------------
 
-    def setup(self, world: WorldInfo) -> None:  # noqa: B027 -- optional hook
+    def setup(self, world: WorldInfo) -> None:
         """Check parameters against the scenario; raise ``ScenarioError`` naming the parameter."""
 
     def blackboard_keys(self) -> dict[str, KeySpec]:
         """Keys this node reads or writes beyond the built-in ones, with dtype and default."""
         return {}
 
-    def initialise(self, ctx: TickContext, idx: IndexArray) -> None:  # noqa: B027 -- optional hook
+    def initialise(self, ctx: TickContext, idx: IndexArray) -> None:
         """Robots ``idx`` start this node afresh (their previous status was not RUNNING)."""
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         """Tick robots ``idx``: return an int8 status per robot (see :mod:`swarmbt.bt.status`)."""
         raise NotImplementedError
 
-    def terminate(self, ctx: TickContext, idx: IndexArray, new_status: int) -> None:  # noqa: B027
+    def terminate(self, ctx: TickContext, idx: IndexArray, new_status: int) -> None:
         """Robots ``idx`` finish (SUCCESS/FAILURE) or are interrupted (INVALID)."""
 
     # -- description -----------------------------------------------------------------------------

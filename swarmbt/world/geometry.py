@@ -7,6 +7,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+_EMPTY: NDArray[np.intp] = np.zeros(0, dtype=np.intp)
+_NO_PAIRS: tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]] = (_EMPTY, _EMPTY, _EMPTY)
+
 
 @dataclass
 class Pairwise:
@@ -24,10 +27,6 @@ class Pairwise:
     near: tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]] = field(default_factory=lambda: _NO_PAIRS)
     """(world, i, j) of every ordered pair closer than ``near_range`` (self excluded): the few pairs
     that proximity sensing and the motion governor look at."""
-
-
-_EMPTY = np.zeros(0, dtype=np.intp)
-_NO_PAIRS = (_EMPTY, _EMPTY, _EMPTY)
 
 
 def pairwise(pos: NDArray[np.float64], heading: NDArray[np.float64], near_range: float = 0.0) -> Pairwise:

@@ -192,8 +192,12 @@ class _DirectDriver:
         self.getter = ffi.addressof(lib, "pmSpaceBodyGetIteratorFuncBatched")
         self.keep: list[Any] = []
         self.ptrs = [sp._space for sp in physics.spaces]
-        self.start_data, self.force_data, self.pos_data = [], [], []
-        self.start_arr, self.force_arr, self.pos_arr = [], [], []
+        self.start_data: list[Any] = []
+        self.force_data: list[Any] = []
+        self.pos_data: list[Any] = []
+        self.start_arr: list[Any] = []
+        self.force_arr: list[Any] = []
+        self.pos_arr: list[Any] = []
         flags = {
             "start": (pb.BodyFields.VELOCITY | pb.BodyFields.FORCE).value,
             "force": pb.BodyFields.FORCE.value,

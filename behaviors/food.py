@@ -1,0 +1,71 @@
+"""Food: carrying it, picking it up at the food source, dropping it at the nest.
+
+A robot can hold one food unit. The food source is unlimited (the paper, section 4), so picking up
+never runs it out. Dropping at the nest counts one delivery in the robot's own ``delivered`` key,
+from which the run's return rate is measured.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from swarmbt.bt import status
+from swarmbt.bt.context import IndexArray, TickContext
+from swarmbt.bt.node import Node, NodeParams, register
+
+
+@register
+class CarryingFood(Node):
+    """SUCCESS for robots holding a food unit, FAILURE for empty-handed ones."""
+
+    name = "carrying_food"
+    kind = "condition"
+
+    class Params(NodeParams):
+        pass
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        return status.from_bool(ctx.bb["carrying"][idx].astype(bool))
+
+
+@register
+class PickUpFood(Node):
+    """Take one food unit: SUCCESS if the robot touches the food and holds nothing, else FAILURE.
+
+    A FAILURE leaves the robot unchanged, so ``pick_up_food`` can sit first in a selector and let
+    the robot go on searching when it is not at the food.
+    """
+
+    name = "pick_up_food"
+    kind = "action"
+
+    class Params(NodeParams):
+        pass
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        carrying = ctx.bb["carrying"]
+        ok = ctx.senses.at_food[idx] & ~carrying[idx].astype(bool)
+        carrying[idx[ok]] = True
+        return status.from_bool(ok)
+
+
+@register
+class DropFood(Node):
+    """Deliver the food unit held: SUCCESS if the robot touches the nest and carries food, else FAILURE.
+
+    On SUCCESS ``carrying`` becomes false and ``delivered`` grows by one.
+    """
+
+    name = "drop_food"
+    kind = "action"
+
+    class Params(NodeParams):
+        pass
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        carrying = ctx.bb["carrying"]
+        ok = ctx.senses.at_nest[idx] & carrying[idx].astype(bool)
+        rows = idx[ok]
+        carrying[rows] = False
+        ctx.bb["delivered"][rows] += 1
+        return status.from_bool(ok)

@@ -1,0 +1,186 @@
+"""Virtual forces of the sweeper algorithm (the paper, section 3.2.1) and the pullers' sweep clock.
+
+Forces accumulate in ``force_x``/``force_y`` (robot frame, cleared before every decide step) and
+``move_along_force`` turns the sum into a motion command, so a tree is a sequence of force nodes
+followed by one move: ``sequence: [spring_force, clock_force, move_along_force]``.
+
+**Spring force.** For each neighbour heard at relative position r, F = a·r/r_c − b·r̂ (r_c the
+radio range): attractive beyond r* = (b/a)·r_c, repulsive inside it, like a spring of rest length
+r*. Summed over neighbours, it spreads a clump into a connected formation.
+
+**Clock force.** The two pullers (robots with a compass) also feel F_c = c·R(θ)·N̂, a force of
+size c that starts pointing north and turns anticlockwise like the hand of a clock. θ lives in the
+``clock_angle`` key and advances by 2π/T per tick, T = period_base + period_per_hop × the puller's
+own hop count to the nest: a longer line (a higher hop count at its tip) turns more slowly, without
+any robot knowing the size of the swarm. Advancing θ by 2π/T, rather than computing 2πt/T, keeps
+the hand from jumping when T changes. ``clock_angle`` is never wrapped, so it also counts how many
+times the line has swept round (``clock_turns_at_least``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from swarmbt.bt import status
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext
+from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
+
+from ._util import (
+    CLOCK_ANGLE,
+    CLOCK_ANGLE_SPEC,
+    TWO_PI,
+    neighbours,
+    require_role,
+    require_signal,
+    row_sum,
+    sent,
+)
+
+HALF_PI = np.float64(np.pi / 2)
+
+
+@register
+class SpringForce(Node):
+    """Add the sweeper's spring force a·r/r_c − b·r̂, summed over heard neighbours; always SUCCESS.
+
+    r is each heard neighbour's position in the robot's own frame and r_c the radio range, so a
+    neighbour closer than (b/a)·r_c pushes the robot away and one farther pulls it in. ``roles``
+    restricts the sum to neighbours broadcasting one of those roles.
+    """
+
+    name = "spring_force"
+    kind = "action"
+
+    class Params(NodeParams):
+        a: float = Field(
+            default=1.0, ge=0.0, description="attraction per unit of r/r_c (grows with distance)"
+        )
+        b: float = Field(default=0.5, ge=0.0, description="constant repulsion along r̂")
+        roles: list[str] | None = Field(
+            default=None, description="count only neighbours with one of these roles (none: every neighbour)"
+        )
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        for k, role in enumerate(self.params.roles or []):
+            require_role(world, role, ("roles", k))
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        p = self.params
+        mask = neighbours(ctx, idx)
+        if p.roles is not None:
+            roles = sent(ctx, idx, "role")
+            allowed = np.zeros(mask.shape, dtype=bool)
+            for role in p.roles:
+                allowed |= roles == ctx.role_code(role)
+            mask &= allowed
+        rx = np.asarray(ctx.radio.rel_x[idx], dtype=np.float64)
+        ry = np.asarray(ctx.radio.rel_y[idx], dtype=np.float64)
+        r = np.asarray(ctx.radio.range[idx], dtype=np.float64)
+        mask &= r > 0  # a neighbour at zero range has no direction
+        safe = np.where(mask, r, 1.0)
+        k = np.float64(p.a) / np.float64(ctx.hardware.comm_range) - np.float64(p.b) / safe
+        fx = row_sum(np.where(mask, k * rx, 0.0))
+        fy = row_sum(np.where(mask, k * ry, 0.0))
+        ctx.bb["force_x"][idx] += fx
+        ctx.bb["force_y"][idx] += fy
+        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+
+
+@register
+class ClockForce(Node):
+    """Pullers only: add the clock force c·R(θ)·N̂ and advance θ by 2π/T; SUCCESS, FAILURE for non-pullers.
+
+    A puller is a robot with a compass (its compass reading is not NaN); the compass gives its
+    heading anticlockwise from east, which turns north (world +y) into the robot's own frame.
+    T = period_base + period_per_hop × the robot's own value of ``signal`` (its hop count to the
+    nest; 0, unknown, gives period_base). The force uses θ before this tick's advance, so a fresh
+    clock pulls due north first.
+    """
+
+    name = "clock_force"
+    kind = "action"
+
+    class Params(NodeParams):
+        c: float = Field(default=0.3, ge=0.0, description="size of the clock force")
+        period_base: float = Field(default=600.0, gt=0.0, description="steps per turn at hop count 0")
+        period_per_hop: float = Field(
+            default=200.0, ge=0.0, description="extra steps per turn for each hop between puller and nest"
+        )
+        signal: str = Field(
+            default="nest_gradient", description="gradient whose hop count lengthens the period"
+        )
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_signal(world, self.params.signal, "signal", ("gradient",))
+
+    def blackboard_keys(self) -> dict[str, KeySpec]:
+        return {CLOCK_ANGLE: CLOCK_ANGLE_SPEC}
+
+    def period(self, hops: np.ndarray) -> np.ndarray:
+        """Steps per turn for robots with these hop counts."""
+        p = self.params
+        return np.float64(p.period_base) + np.float64(p.period_per_hop) * hops.astype(np.float64)
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        p = self.params
+        compass = np.asarray(ctx.senses.compass[idx], dtype=np.float64)
+        has = ~np.isnan(compass)
+        rows = idx[has]
+        heading = compass[has]
+        clock = ctx.bb[CLOCK_ANGLE]
+        theta = clock[rows].astype(np.float64)
+        # R(θ)·N̂ points at world angle θ + π/2; in the robot's frame that is θ + π/2 − heading.
+        direction = theta + HALF_PI - heading
+        c = np.float64(p.c)
+        ctx.bb["force_x"][rows] += c * np.cos(direction)
+        ctx.bb["force_y"][rows] += c * np.sin(direction)
+        clock[rows] = theta + TWO_PI / self.period(ctx.bb[p.signal][rows])
+        return status.from_bool(has)
+
+
+@register
+class ClockTurnsAtLeast(Node):
+    """SUCCESS once the robot's sweep clock has turned at least ``turns`` full turns since its last reset.
+
+    With the clock force driving the line, this is the paper's "the line has swept the world
+    twice" (``clock_turns_at_least: 2``), judged by the pullers from their own clock.
+    """
+
+    name = "clock_turns_at_least"
+    kind = "condition"
+    primary = "turns"
+
+    class Params(NodeParams):
+        turns: float = Field(ge=0.0, description="full turns (2π radians each) of the clock")
+
+    params: Params
+
+    def blackboard_keys(self) -> dict[str, KeySpec]:
+        return {CLOCK_ANGLE: CLOCK_ANGLE_SPEC}
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        angle = ctx.bb[CLOCK_ANGLE][idx].astype(np.float64)
+        return status.from_bool(angle >= np.float64(self.params.turns) * TWO_PI)
+
+
+@register
+class ResetClock(Node):
+    """Set the robot's sweep clock back to zero (due north, no turns counted); always SUCCESS."""
+
+    name = "reset_clock"
+    kind = "action"
+
+    class Params(NodeParams):
+        pass
+
+    def blackboard_keys(self) -> dict[str, KeySpec]:
+        return {CLOCK_ANGLE: CLOCK_ANGLE_SPEC}
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        ctx.bb[CLOCK_ANGLE][idx] = 0.0
+        return np.full(len(idx), status.SUCCESS, dtype=np.int8)

@@ -1,0 +1,237 @@
+"""Motion: standing still, random walk, following a gradient, and moving along the virtual force.
+
+Nodes ask for motion by writing ``cmd_x``/``cmd_y``: a velocity in the robot's own frame (x ahead,
+y to the left), metres per step, cleared before every decide step. The world's motion model
+(``swarmbt.world.motion``) turns the robot toward that direction by at most ``max_turn`` and then
+drives forward at the requested speed (capped at ``max_speed``), scaled by how well the robot now
+faces the direction; a direction behind the robot makes it turn on the spot. The nodes here rely on
+exactly that: a direction within ``max_turn`` of straight ahead is turned in one step at full
+speed, and a direction straight behind is a turn on the spot.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from swarmbt.bt import status
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext
+from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
+
+from ._util import SPIN_SPEC, heard_values, require_signal, row_count, steer_clear
+
+HALF_PI = np.float64(np.pi / 2)
+PI = np.float64(np.pi)
+
+FOLLOW_SPIN = "follow_gradient.spin"
+RANDOM_WALK_TURN = "random_walk.turn"
+RANDOM_WALK_TURN_SPEC = KeySpec(
+    np.float64, 0.0, "radians the random walker still means to turn (positive: to the left)"
+)
+
+
+@register
+class HoldPosition(Node):
+    """Stand still this step (zero motion command); always SUCCESS.
+
+    SUCCESS rather than RUNNING because motion commands are cleared before every step: holding is
+    complete for this step once the command is zero, and a SUCCESS lets ``hold_position`` end a
+    sequence without latching a composite that remembers its running child (a beacon's branch is
+    then re-checked every tick).
+    """
+
+    name = "hold_position"
+    kind = "action"
+
+    class Params(NodeParams):
+        pass
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        ctx.set_motion(idx, 0.0, 0.0)
+        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+
+
+@register
+class RandomWalk(Node):
+    """Wander: drive straight, now and then turn by a random angle, turn away from obstacles; RUNNING.
+
+    Each tick, with probability ``turn_chance``, the robot picks a new turn, uniform in
+    [-max_angle, max_angle]; it turns at most the hardware's ``max_turn`` per step while driving on,
+    remembering the rest in the ``random_walk.turn`` key. When its obstacle sensor fires it turns on
+    the spot by at least a quarter turn (continuing a turn it had started, else to a random side)
+    until the way ahead is clear. The robot has no compass, so all of this is relative to its own
+    heading.
+    """
+
+    name = "random_walk"
+    kind = "action"
+
+    class Params(NodeParams):
+        speed: float = Field(default=1.0, gt=0.0, le=1.0, description="forward speed, fraction of max_speed")
+        turn_chance: float = Field(
+            default=0.1, ge=0.0, le=1.0, description="probability per tick of picking a new random turn"
+        )
+        max_angle: float = Field(
+            default=float(np.pi), gt=0.0, le=float(np.pi), description="largest new random turn, radians"
+        )
+
+    params: Params
+
+    def blackboard_keys(self) -> dict[str, KeySpec]:
+        return {RANDOM_WALK_TURN: RANDOM_WALK_TURN_SPEC}
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        p = self.params
+        hw_turn = np.float64(ctx.hardware.max_turn)
+        memory = ctx.bb[RANDOM_WALK_TURN]
+        turn = memory[idx].astype(np.float64)
+        u_new = ctx.uniform(self.stream, idx, 0)
+        u_angle = ctx.uniform(self.stream, idx, 1)
+        u_side = ctx.uniform(self.stream, idx, 2)
+
+        fresh = u_new < p.turn_chance
+        turn = np.where(fresh, (2.0 * u_angle - 1.0) * np.float64(p.max_angle), turn)
+
+        blocked = np.asarray(ctx.senses.obstacle_ahead[idx], dtype=bool)
+        side = np.where(turn > 0, 1.0, np.where(turn < 0, -1.0, np.where(u_side < 0.5, 1.0, -1.0)))
+        away = side * (HALF_PI + u_angle * HALF_PI)
+        turn = np.where(blocked & (np.abs(turn) < HALF_PI), away, turn)
+
+        # Blocked: ask for the direction straight behind, which the world turns on the spot by
+        # max_turn. Free: ask for at most max_turn, which the world turns in one step at full speed.
+        want = np.where(blocked, side * PI, np.clip(turn, -hw_turn, hw_turn))
+        done = np.clip(want, -hw_turn, hw_turn)
+        left = turn - done
+        memory[idx] = np.where(np.sign(left) == np.sign(turn), left, 0.0)
+
+        v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
+        ctx.set_motion(idx, v * np.cos(want), v * np.sin(want))
+        return np.full(len(idx), status.RUNNING, dtype=np.int8)
+
+
+@register
+class FollowGradient(Node):
+    """Head down gradient ``signal``: toward the nearest heard neighbour holding the least non-zero value.
+
+    RUNNING while the robot hears some non-zero value; FAILURE (no motion written) when it hears
+    none, so a selector can fall back to a random walk. When the target neighbour is closer than
+    ``pass_distance`` body radii, the robot veers to pass it on the side it already lies on --
+    straight at the neighbour at that distance, tangentially at contact -- so a walker keeps moving
+    down the gradient instead of pushing against a beacon. It never drives toward a body it touches
+    (the world would stop it there for good): it takes the nearest direction that is clear this
+    step, or turns on the spot, always the same way, until one is (``follow_gradient.spin``). A
+    robot whose own value is 1 is itself a source (it touches the nest or food the gradient leads
+    to): it has arrived, so it stands still and the node returns SUCCESS.
+    """
+
+    name = "follow_gradient"
+    kind = "action"
+    primary = "signal"
+
+    class Params(NodeParams):
+        signal: str = Field(description="a gradient declared under signals: (e.g. nest_gradient)")
+        speed: float = Field(default=1.0, gt=0.0, le=1.0, description="forward speed, fraction of max_speed")
+        pass_distance: float = Field(
+            default=3.0, ge=0.0, description="within this many body radii of the target, veer to pass it"
+        )
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_signal(world, self.params.signal, "signal", ("gradient",))
+
+    def blackboard_keys(self) -> dict[str, KeySpec]:
+        return {FOLLOW_SPIN: SPIN_SPEC}
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        p = self.params
+        mask, values = heard_values(ctx, idx, p.signal)
+        useful = mask & (values > 0)
+        hears = useful.any(axis=1)
+        arrived = ctx.bb[p.signal][idx] == 1
+
+        big = np.iinfo(np.int64).max
+        vals = np.where(useful, values.astype(np.int64), big)
+        least = vals.min(axis=1, keepdims=True)
+        candidates = useful & (vals == least)
+        all_ranges = np.asarray(ctx.radio.range[idx], dtype=np.float64)
+        all_bearings = np.asarray(ctx.radio.bearing[idx], dtype=np.float64)
+        target = np.argmin(np.where(candidates, all_ranges, np.inf), axis=1)[:, None]
+        dist = np.take_along_axis(all_ranges, target, axis=1)[:, 0]
+        bearing = np.take_along_axis(all_bearings, target, axis=1)[:, 0]
+
+        body = np.float64(ctx.hardware.body_radius)
+        d_pass = np.float64(p.pass_distance) * body
+        contact = 2.0 * body
+        span = d_pass - contact
+        frac = np.where(span > 0, (d_pass - dist) / np.where(span > 0, span, 1.0), 1.0)
+        frac = np.where(dist < d_pass, np.clip(frac, 0.0, 1.0), 0.0)
+        side = np.where(bearing >= 0, -1.0, 1.0)
+        want = bearing + side * frac * HALF_PI
+
+        move = hears & ~arrived
+        rows = idx[move]
+        ctx.bb[FOLLOW_SPIN][idx[~move]] = 0
+        heading = steer_clear(ctx, rows, want[move], side[move], FOLLOW_SPIN)
+        v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
+        ctx.set_motion(rows, v * np.cos(heading), v * np.sin(heading))
+        ctx.set_motion(idx[arrived], 0.0, 0.0)
+
+        out = np.where(hears, status.RUNNING, status.FAILURE).astype(np.int8)
+        out[arrived] = status.SUCCESS
+        return out
+
+
+@register
+class MoveAlongForce(Node):
+    """Move in the direction of the summed virtual force, at a speed proportional to it; RUNNING.
+
+    The command is ``gain`` times the force in ``force_x``/``force_y`` (the world caps the speed at
+    max_speed). Forces weaker than ``deadband`` give no motion, which stops a settled formation from
+    jittering. With ``hold_at_nest`` robots touching the nest stand still -- the paper's "two robots
+    directly next to the nest never move", which anchors the sweeper's line at the nest. Pullers are
+    never held: a puller pinned at the nest would pin the tip of the line to its root.
+
+    With ``nest_signal`` (the nest gradient) a robot at the nest holds only while it hears at most
+    ``nest_crowd`` other robots at the nest (those broadcasting 1 for that gradient): a crowd at the
+    nest, as at the start of a run, spreads out under the forces like everyone else until only the
+    anchors remain, instead of freezing and walling the pullers in.
+    """
+
+    name = "move_along_force"
+    kind = "action"
+
+    class Params(NodeParams):
+        gain: float = Field(default=0.05, gt=0.0, description="metres per step per unit of virtual force")
+        hold_at_nest: bool = Field(
+            default=True, description="robots touching the nest (not pullers) stand still"
+        )
+        deadband: float = Field(default=0.0, ge=0.0, description="forces weaker than this give no motion")
+        nest_signal: str | None = Field(
+            default=None,
+            description="gradient whose value 1 marks robots at the nest; hold only if few are heard",
+        )
+        nest_crowd: int = Field(
+            default=1, ge=0, description="with nest_signal: most other robots at the nest heard while holding"
+        )
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        if self.params.nest_signal is not None:
+            require_signal(world, self.params.nest_signal, "nest_signal", ("gradient",))
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        p = self.params
+        fx = ctx.bb["force_x"][idx].astype(np.float64)
+        fy = ctx.bb["force_y"][idx].astype(np.float64)
+        still = np.sqrt(fx * fx + fy * fy) < np.float64(p.deadband)
+        if p.hold_at_nest:
+            hold = np.asarray(ctx.senses.at_nest[idx], dtype=bool) & ~ctx.bb["puller"][idx].astype(bool)
+            if p.nest_signal is not None:
+                mask, values = heard_values(ctx, idx, p.nest_signal)
+                hold &= row_count(mask & (values == 1)) <= p.nest_crowd
+            still |= hold
+        gain = np.float64(p.gain)
+        ctx.set_motion(idx, np.where(still, 0.0, gain * fx), np.where(still, 0.0, gain * fy))
+        return np.full(len(idx), status.RUNNING, dtype=np.int8)

@@ -1,0 +1,124 @@
+"""Roles: which job a robot does (walker, beacon, ...) and how many neighbours do which job.
+
+The gradient algorithm's individual-level switches (the paper, section 3.1.1) are built from these:
+a beacon that hears more than 4 beacons becomes a walker with a 20% chance
+(``hears_role: {role: beacon, at_least: 5}`` + ``chance: 0.2`` + ``set_role: walker``), and a walker
+that hears only 1 or 2 beacons becomes a beacon
+(``hears_role: {role: beacon, at_least: 1, at_most: 2}`` + ``set_role: beacon``).
+A robot's role travels in its message, so a neighbour's role is something it *hears*.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from swarmbt.bt import status
+from swarmbt.bt.context import IndexArray, TickContext
+from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
+from swarmbt.errors import ScenarioError
+
+from ._util import heard_values, require_role, row_count
+
+
+@register
+class RoleIs(Node):
+    """SUCCESS for robots whose own role is ``role``, FAILURE for the others.
+
+    Use it to give each role its own branch of a tree (``sequence: [role_is: beacon, ...]``).
+    """
+
+    name = "role_is"
+    kind = "condition"
+    primary = "role"
+
+    class Params(NodeParams):
+        role: str = Field(description="role name, one of swarm.roles (e.g. walker, beacon)")
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_role(world, self.params.role, "role")
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        return status.from_bool(ctx.bb["role"][idx] == ctx.role_code(self.params.role))
+
+
+@register
+class HearsRole(Node):
+    """SUCCESS when the number of heard neighbours with role ``role`` lies in [at_least, at_most].
+
+    Counts the senders whose message this robot received this step (lost messages do not count;
+    the robot never counts itself). ``at_most`` left out means no upper bound. The paper's
+    thresholds: ``at_least: 5`` for "more than 4 beacons", ``at_least: 1, at_most: 2`` for
+    "only 1 or 2 beacons".
+    """
+
+    name = "hears_role"
+    kind = "condition"
+    primary = "role"
+
+    class Params(NodeParams):
+        role: str = Field(description="role to count among the heard neighbours")
+        at_least: int = Field(default=0, ge=0, description="fewest such neighbours for SUCCESS")
+        at_most: int | None = Field(
+            default=None, ge=0, description="most such neighbours for SUCCESS (none: no upper bound)"
+        )
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_role(world, self.params.role, "role")
+        p = self.params
+        if p.at_most is not None and p.at_most < p.at_least:
+            raise ScenarioError(f"at_most ({p.at_most}) is below at_least ({p.at_least})", ("at_most",))
+
+    def count(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        """How many neighbours with the role each robot of ``idx`` heard this step."""
+        mask, roles = heard_values(ctx, idx, "role")
+        return row_count(mask & (roles == ctx.role_code(self.params.role)))
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        count = self.count(ctx, idx)
+        ok = count >= self.params.at_least
+        if self.params.at_most is not None:
+            ok &= count <= self.params.at_most
+        return status.from_bool(ok)
+
+
+@register
+class SetRole(Node):
+    """Take on role ``role`` (become a beacon, become a walker); always SUCCESS.
+
+    The new role is broadcast from the end of this step, so neighbours hear it next step.
+    """
+
+    name = "set_role"
+    kind = "action"
+    primary = "role"
+
+    class Params(NodeParams):
+        role: str = Field(description="role to take on, one of swarm.roles")
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_role(world, self.params.role, "role")
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        ctx.bb["role"][idx] = ctx.role_code(self.params.role)
+        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+
+
+@register
+class IsPuller(Node):
+    """SUCCESS for the sweeper's pullers (the robots built with a compass), FAILURE for the others."""
+
+    name = "is_puller"
+    kind = "condition"
+
+    class Params(NodeParams):
+        pass
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        return status.from_bool(ctx.bb["puller"][idx].astype(bool))

@@ -1,0 +1,118 @@
+"""Signals as conditions and actions: a robot's own gradient value, what it hears, raising a flood.
+
+Gradients and floods are updated by the world before the trees tick (docs/architecture.md, step
+"signals"); these nodes only read the result, or raise a flood that the world then spreads one hop
+per step. A robot's *own* value says how far it is from a source (0 = unknown); what it *hears*
+says whether any neighbour that relays the signal knows of one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydantic import Field
+
+from swarmbt.bt import status
+from swarmbt.bt.context import IndexArray, TickContext
+from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
+
+from ._util import heard_values, require_signal
+
+
+@register
+class SignalNonzero(Node):
+    """SUCCESS when the robot's own value of ``signal`` is non-zero (a gradient known, a flood raised).
+
+    A gradient value is 0 when the robot knows no path to a source; a flood is raised once the
+    robot has received or emitted it.
+    """
+
+    name = "signal_nonzero"
+    kind = "condition"
+    primary = "signal"
+
+    class Params(NodeParams):
+        signal: str = Field(description="a gradient or flood declared under signals:")
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        return status.from_bool(ctx.bb[self.params.signal][idx] != 0)
+
+
+@register
+class SignalZeroFor(Node):
+    """SUCCESS when the robot's value of gradient ``signal`` has been 0 for at least ``steps`` steps.
+
+    Reads the ``<signal>.zero_for`` counter kept by the world. This is how a robot notices, on its
+    own, that a colony-level fact has stopped holding (the paper's "no walkerGradient for several
+    time steps in a row").
+    """
+
+    name = "signal_zero_for"
+    kind = "condition"
+    primary = "signal"
+
+    class Params(NodeParams):
+        signal: str = Field(description="a gradient declared under signals:")
+        steps: int = Field(default=1, ge=1, description="consecutive steps at 0 needed for SUCCESS")
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_signal(world, self.params.signal, "signal", ("gradient",))
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        return status.from_bool(ctx.bb[f"{self.params.signal}.zero_for"][idx] >= self.params.steps)
+
+
+@register
+class HearsSignal(Node):
+    """SUCCESS when some neighbour heard this step broadcasts a non-zero value of ``signal``.
+
+    Only relays broadcast a signal, so this asks "does a neighbour that relays it know of a
+    source?" -- e.g. a sweeping robot that hears a food gradient leaves the sweep to fetch food.
+    """
+
+    name = "hears_signal"
+    kind = "condition"
+    primary = "signal"
+
+    class Params(NodeParams):
+        signal: str = Field(description="a gradient or flood declared under signals:")
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        mask, values = heard_values(ctx, idx, self.params.signal)
+        return status.from_bool((mask & (values != 0)).any(axis=1))
+
+
+@register
+class EmitFlood(Node):
+    """Raise flood ``signal`` on this robot; always SUCCESS.
+
+    The robot broadcasts the flood from the end of this step (if its role relays it), and every
+    robot that hears it raises it too, so the command crosses the swarm one hop per step.
+    """
+
+    name = "emit_flood"
+    kind = "action"
+    primary = "signal"
+
+    class Params(NodeParams):
+        signal: str = Field(description="a flood declared under signals:")
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_signal(world, self.params.signal, "signal", ("flood",))
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        ctx.bb[self.params.signal][idx] = True
+        return np.full(len(idx), status.SUCCESS, dtype=np.int8)

@@ -1,0 +1,184 @@
+"""``swarmbt run``: run worlds of a scenario and summarise them (rich tables, or one JSON document)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from swarmbt.scenario.loader import LoadedScenario
+
+from . import output
+from .common import load
+from .options import (
+    DebugOpt,
+    Executor,
+    ExecutorOpt,
+    JsonOpt,
+    RunsOpt,
+    ScenarioArg,
+    SeedOpt,
+    SetOpt,
+    StepsOpt,
+)
+
+LONG_RUN = 20_000
+"""World-steps (runs × step cap) above which a progress bar is shown on a terminal."""
+
+ProgressFn = Callable[[int, int], None]
+
+
+def run(
+    scenario: ScenarioArg,
+    seed: SeedOpt = None,
+    runs: RunsOpt = 1,
+    steps: StepsOpt = None,
+    overrides: SetOpt = None,
+    executor: ExecutorOpt = Executor.batched,
+    as_json: JsonOpt = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Run worlds of SCENARIO (seeds SEED … SEED+RUNS-1) and summarise each one.
+
+    The table shows, per world: whether and when the food was found, the units returned, the
+    return rate, the phase of the robot that found the food, and when the robots switched into
+    each phase (first → last step, and the spread). With --json, exactly one JSON document is
+    printed on stdout instead.
+
+    Example: `swarmbt run scenarios/adaptive.yaml --runs 10 --seed 0 --set world.food.distance=3`
+    """
+    loaded = load(scenario, overrides)
+    from swarmbt.sim import run_scenario
+
+    cap = steps if steps is not None else loaded.model.steps
+    show_bar = not as_json and runs * cap >= LONG_RUN and output.err().is_terminal
+    with _progress(enabled=show_bar, runs=runs) as progress:
+        report = run_scenario(
+            loaded, seed=seed, runs=runs, steps=steps, executor=executor.value, progress=progress
+        )
+    if as_json:
+        output.print_json(report.to_json())
+        return
+    console = output.out()
+    console.print(summary_table(loaded, report))
+    console.print(totals_table(report.to_json().get("summary", {})))
+
+
+class BatchProgress:
+    """Turns the simulation's ``progress(step, cap)`` calls into one running total over all batches.
+
+    The simulation runs large requests as several batches, each calling back from step 1 to its
+    cap; when the step count falls, a new batch has started and the total carries on from there.
+    """
+
+    def __init__(self, batches: int, on_update: Callable[[int, int], None]) -> None:
+        self.batches = max(1, batches)
+        self.on_update = on_update
+        self.offset = 0
+        self.last = 0
+        self.cap = 0
+
+    def __call__(self, step: int, cap: int) -> None:
+        if step < self.last:
+            self.offset += self.cap
+        self.last, self.cap = step, cap
+        self.on_update(self.completed, self.total)
+
+    @property
+    def completed(self) -> int:
+        return self.offset + self.last
+
+    @property
+    def total(self) -> int:
+        return max(self.batches * self.cap, self.completed)
+
+
+@contextmanager
+def _progress(*, enabled: bool, runs: int) -> Iterator[ProgressFn | None]:
+    """A transient rich progress bar on stderr, or nothing when not ``enabled``."""
+    if not enabled:
+        yield None
+        return
+    from swarmbt.sim import MAX_BATCH
+
+    bar = Progress(
+        TextColumn("[bold]simulating"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("steps"),
+        TimeRemainingColumn(),
+        console=output.err(),
+        transient=True,
+    )
+    with bar:
+        task = bar.add_task("run", total=None)
+        yield BatchProgress(
+            math.ceil(runs / MAX_BATCH), lambda done, total: bar.update(task, completed=done, total=total)
+        )
+
+
+def _cell(value: Any, fmt: str = "{}") -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    return fmt.format(value)
+
+
+def _switch_cell(stats: dict[str, Any] | None) -> str:
+    if not stats or stats.get("first") is None:
+        return "—"
+    first, last, spread = stats.get("first"), stats.get("last"), stats.get("spread")
+    return f"{first} → {_cell(last)} ({_cell(spread)})"
+
+
+def summary_table(loaded: LoadedScenario, report: Any) -> Table:
+    """One row per world: seed, found, when, returned, return rate, phase, and phase switch times."""
+    initial = loaded.model.phases.initial
+    phases = [p for p in loaded.model.phases.phases if p != initial]
+    title = f"{report.scenario}: {len(report.runs)} world{'s' if len(report.runs) != 1 else ''}"
+    table = Table(title=title, caption="phase columns: first → last step a robot switched in (spread)")
+    for header, justify in (
+        ("seed", "right"),
+        ("found", "center"),
+        ("time found", "right"),
+        ("returned", "right"),
+        ("return rate", "right"),
+        ("found in phase", "left"),
+    ):
+        table.add_column(header, justify=justify)  # type: ignore[arg-type]
+    for phase in phases:
+        table.add_column(f"→ {phase}", justify="right")
+    for r in report.runs:
+        table.add_row(
+            str(r.seed),
+            _cell(r.found),
+            _cell(r.time_found),
+            _cell(r.returned),
+            _cell(r.return_rate, "{:.4f}"),
+            _cell(r.found_in_phase),
+            *(_switch_cell(r.phases.get(p)) for p in phases),
+        )
+    return table
+
+
+def _summary_value(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    if isinstance(value, dict):
+        return ", ".join(f"{k}: {v}" for k, v in value.items()) or "—"
+    return _cell(value)
+
+
+def totals_table(summary: dict[str, Any]) -> Table:
+    """The report's summary (success rate, means and spreads) as a two-column table."""
+    table = Table(title="summary", show_header=False)
+    table.add_column("key")
+    table.add_column("value", justify="right")
+    for key, value in summary.items():
+        table.add_row(key.replace("_", " "), _summary_value(value))
+    return table

@@ -1,0 +1,65 @@
+"""Scenario commands: ``validate`` (load and check only), ``tree`` (show the trees), ``schema``."""
+
+from __future__ import annotations
+
+from rich.text import Text
+
+from swarmbt.errors import ScenarioError, did_you_mean
+from swarmbt.scenario.model import json_schema
+
+from . import output
+from .common import load
+from .options import DebugOpt, PhaseOpt, ScenarioArg, SetOpt
+
+
+def validate(scenario: ScenarioArg, overrides: SetOpt = None, debug: DebugOpt = False) -> None:
+    """Load and check SCENARIO without running it.
+
+    Checks the format, extends, overrides, phases, signals and every phase's tree. Prints OK and
+    any warnings (unreachable phases); exits with 2 on an error, naming the file, line and column.
+
+    Example: `swarmbt validate scenarios/adaptive.yaml --set swarm.robots=40`
+    """
+    loaded = load(scenario, overrides)
+    model = loaded.model
+    phases = model.phases.phases
+    line = Text.assemble(
+        ("OK", "bold green"),
+        f" {scenario}: scenario '{model.name}', {len(phases)} phase{'s' if len(phases) != 1 else ''} "
+        f"({', '.join(phases)}; initial {model.phases.initial}), {len(model.signals)} "
+        f"signal{'s' if len(model.signals) != 1 else ''}, trees: {', '.join(sorted(loaded.trees))}; "
+        f"content hash {loaded.content_hash[:12]}",
+    )
+    output.out().print(line, soft_wrap=True)
+
+
+def tree(
+    scenario: ScenarioArg, phase: PhaseOpt = None, overrides: SetOpt = None, debug: DebugOpt = False
+) -> None:
+    """Show the behaviour tree of every phase of SCENARIO (or of one phase with --phase).
+
+    Example: `swarmbt tree scenarios/adaptive.yaml --phase sweeper`
+    """
+    from swarmbt.bt.display import render_tree
+
+    loaded = load(scenario, overrides)
+    phases = loaded.model.phases.phases
+    if phase is not None and phase not in phases:
+        raise ScenarioError(
+            f"--phase {phase}: no phase '{phase}' in {scenario} (phases: {', '.join(phases)})",
+            hint=did_you_mean(phase, phases),
+        )
+    chosen = [phase] if phase is not None else list(phases)
+    blocks = []
+    for name in chosen:
+        tree_name = phases[name].tree
+        blocks.append(render_tree(loaded.trees[tree_name], title=f"phase {name}: tree {tree_name}"))
+    output.print_text("\n\n".join(b.rstrip("\n") for b in blocks))
+
+
+def schema() -> None:
+    """Print the JSON Schema of the scenario format on stdout (for editors and validators).
+
+    Example: `swarmbt schema > swarmbt-scenario.schema.json`
+    """
+    output.print_json(json_schema())

@@ -1,0 +1,9 @@
+name: random_walk
+description: every robot random-walks (the last resort; no coordination)
+extends: include/paper.yaml
+steps: 40000
+stop: {after_found: 2000}
+phases:
+  initial: random_walk
+  random_walk:
+    tree: random_walk

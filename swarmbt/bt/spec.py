@@ -1,0 +1,535 @@
+"""YAML trees -> :data:`TreeSpec`: the checked, executor-independent description of a tree.
+
+A tree is written by hand, so the syntax is short: every node is a one-key mapping
+``{<type>: <value>}`` (plus an optional ``label: "text"`` that names it for display), or a bare
+string for a leaf without parameters::
+
+    selector:
+      - sequence: [carrying, at_nest, drop_food]
+      - eternal_guard:
+          condition: {hears_role: {role: beacon, at_least: 2}}
+          child: {timeout: {steps: 30, child: wander}}
+      - subtree: explore
+        label: "last resort"
+
+The types are the composites (``sequence``, ``selector``, ``parallel``), the py_trees decorators
+(``inverter``, ``success_is_failure``, ``failure_is_success``, ``failure_is_running``,
+``running_is_failure``, ``running_is_success``, ``success_is_running``, ``oneshot``, ``repeat``,
+``retry``, ``timeout``, ``eternal_guard``), named subtrees (``subtree: <name>``) and leaves: a
+registered node name or a ``package.module:Class`` reference, with a mapping of parameters, a bare
+scalar for the node's ``primary`` parameter, or nothing.
+
+Everything is checked here, when the scenario loads, rather than when a robot first ticks the
+branch: unknown names (with a did-you-mean), parameters (through the node's pydantic ``Params``),
+policies, indices, counts, subtree cycles, and the node's own :meth:`Node.setup` against the
+scenario's signals and roles. Every :class:`~swarmbt.errors.ScenarioError` raised here carries the
+key path of the offending value so that the loader can point at its file, line and column.
+
+Specs are frozen dataclasses: the executors compile them, ``swarmbt tree`` renders them, and
+nothing mutates them after parsing.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, replace
+from typing import Any, Literal
+
+from pydantic import ValidationError
+
+from swarmbt.bt.node import REGISTRY, Node, NodeParams, Registry, WorldInfo
+from swarmbt.errors import ScenarioError, did_you_mean
+
+KeyPath = tuple[str | int, ...]
+
+COMPOSITES: tuple[str, ...] = ("sequence", "selector", "parallel")
+SIMPLE_DECORATORS: tuple[str, ...] = (
+    "inverter",
+    "success_is_failure",
+    "failure_is_success",
+    "failure_is_running",
+    "running_is_failure",
+    "running_is_success",
+    "success_is_running",
+)
+PARAM_DECORATORS: tuple[str, ...] = ("oneshot", "repeat", "retry", "timeout", "eternal_guard")
+DECORATORS: tuple[str, ...] = SIMPLE_DECORATORS + PARAM_DECORATORS
+KEYWORDS: tuple[str, ...] = (*COMPOSITES, *DECORATORS, "subtree", "label")
+
+PARALLEL_POLICIES: tuple[str, ...] = ("success_on_all", "success_on_one", "success_on_selected")
+ONESHOT_POLICIES: tuple[str, ...] = ("on_success", "on_completion")
+
+# The keys each long form accepts, and which of them are required.
+_LONG_FORMS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "sequence": (("memory", "children"), ("children",)),
+    "selector": (("memory", "children"), ("children",)),
+    "parallel": (("policy", "synchronise", "selected", "children"), ("children",)),
+    "oneshot": (("policy", "child"), ("child",)),
+    "repeat": (("times", "child"), ("times", "child")),
+    "retry": (("times", "child"), ("times", "child")),
+    "timeout": (("steps", "child"), ("steps", "child")),
+    "eternal_guard": (("condition", "child"), ("condition", "child")),
+}
+
+
+class FrozenParams(Mapping[str, Any]):
+    """An immutable, hashable mapping: the settings of a decorator (so that specs stay hashable)."""
+
+    __slots__ = ("_items",)
+
+    def __init__(self, items: Mapping[str, Any] | None = None) -> None:
+        self._items: dict[str, Any] = dict(items or {})
+
+    def __getitem__(self, key: str) -> Any:
+        return self._items[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._items)
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def __hash__(self) -> int:
+        return hash(tuple(sorted(self._items.items())))
+
+    def __repr__(self) -> str:
+        return f"FrozenParams({self._items!r})"
+
+
+@dataclass(frozen=True)
+class LeafSpec:
+    """A behaviour node with validated parameters; instantiated once per place in each runner."""
+
+    node: type[Node]
+    params: NodeParams
+    label: str
+    path: KeyPath
+
+
+@dataclass(frozen=True)
+class CompositeSpec:
+    """``sequence``, ``selector`` or ``parallel`` over ``children`` (never empty)."""
+
+    kind: Literal["sequence", "selector", "parallel"]
+    children: tuple[TreeSpec, ...]
+    label: str
+    path: KeyPath
+    memory: bool = False
+    policy: str = "success_on_all"
+    synchronise: bool = True
+    selected: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
+class DecoratorSpec:
+    """A decorator over ``child``; ``params`` holds ``times``/``steps``/``policy`` where the kind has
+    one, and ``condition`` the guard subtree of an ``eternal_guard``."""
+
+    kind: str
+    child: TreeSpec
+    label: str
+    path: KeyPath
+    params: Mapping[str, Any]
+    condition: TreeSpec | None = None
+
+
+TreeSpec = LeafSpec | CompositeSpec | DecoratorSpec
+
+Resolver = Callable[[str, KeyPath], tuple[Any, KeyPath]]
+
+
+# -- walking specs ---------------------------------------------------------------------------------
+
+
+def children_of(spec: TreeSpec) -> tuple[TreeSpec, ...]:
+    """The structural children of a node, in tick order.
+
+    An ``eternal_guard`` has two: its condition (position 0, ticked first every time) and its child
+    (position 1). Positions, random streams and the pre-order used by ``node_statuses`` all follow
+    this order.
+    """
+    if isinstance(spec, CompositeSpec):
+        return spec.children
+    if isinstance(spec, DecoratorSpec):
+        if spec.condition is not None:
+            return (spec.condition, spec.child)
+        return (spec.child,)
+    return ()
+
+
+def iter_nodes(spec: TreeSpec, position: str = "") -> Iterator[tuple[str, TreeSpec]]:
+    """Every node in pre-order with its structural position (``""`` for the root, then ``"0.2.1"``)."""
+    yield position, spec
+    for i, child in enumerate(children_of(spec)):
+        yield from iter_nodes(child, f"{position}.{i}" if position else str(i))
+
+
+def iter_leaves(spec: TreeSpec) -> Iterator[LeafSpec]:
+    """Every leaf in pre-order (guard conditions included)."""
+    for _pos, node in iter_nodes(spec):
+        if isinstance(node, LeafSpec):
+            yield node
+
+
+def count_nodes(spec: TreeSpec) -> int:
+    """Number of nodes, guard conditions included."""
+    return sum(1 for _ in iter_nodes(spec))
+
+
+# -- parsing ---------------------------------------------------------------------------------------
+
+
+def parse_tree(
+    data: Any,
+    path: KeyPath,
+    *,
+    resolve: Resolver,
+    world: WorldInfo,
+    registry: Registry = REGISTRY,
+) -> TreeSpec:
+    """Parse and check one tree.
+
+    ``path`` is the key path of ``data`` in the scenario document; ``resolve(name, path)`` returns
+    ``(data, key_path)`` of a named subtree or raises ``ScenarioError``. Raises ``ScenarioError``
+    with the key path of the first offending value.
+    """
+    return _Parser(resolve, world, registry).node(data, tuple(path), ())
+
+
+class _Parser:
+    def __init__(self, resolve: Resolver, world: WorldInfo, registry: Registry) -> None:
+        self.resolve = resolve
+        self.world = world
+        self.registry = registry
+
+    # one node ------------------------------------------------------------------------------------
+
+    def node(self, data: Any, path: KeyPath, chain: tuple[str, ...]) -> TreeSpec:
+        if isinstance(data, str):
+            return self.bare(data, path)
+        if not isinstance(data, Mapping):
+            raise ScenarioError(
+                f"a tree node is a mapping like {{sequence: [...]}} or a node name, not {_kind_of(data)}",
+                path,
+            )
+        if not data:
+            raise ScenarioError("an empty mapping is not a tree node", path)
+        for key in data:
+            if not isinstance(key, str):
+                raise ScenarioError(f"tree node keys are names, not {_kind_of(key)} {key!r}", path)
+        label = ""
+        if "label" in data:
+            raw = data["label"]
+            if not isinstance(raw, str) or not raw.strip():
+                raise ScenarioError("label must be a non-empty string", (*path, "label"))
+            label = raw
+        kinds = [k for k in data if k != "label"]
+        if not kinds:
+            raise ScenarioError("a tree node needs a type key besides 'label'", path)
+        if len(kinds) > 1:
+            listed = ", ".join(f"'{k}'" for k in kinds)
+            raise ScenarioError(
+                f"a tree node has exactly one type key (and an optional 'label'), found {listed}; "
+                "put several nodes in a sequence or selector",
+                (*path, kinds[1]),
+            )
+        kind = kinds[0]
+        value = data[kind]
+        vpath = (*path, kind)
+        spec: TreeSpec
+        if kind in COMPOSITES:
+            spec = self.composite(kind, value, path, vpath, label, chain)
+        elif kind in SIMPLE_DECORATORS:
+            child = self.node(value, vpath, chain)
+            spec = DecoratorSpec(kind, child, label, path, FrozenParams())
+        elif kind in PARAM_DECORATORS:
+            spec = self.decorator(kind, value, path, vpath, label, chain)
+        elif kind == "subtree":
+            spec = self.subtree(value, vpath, chain)
+            if label:
+                spec = replace(spec, label=label)
+        else:
+            spec = self.leaf(kind, value, path, vpath, label)
+        return spec
+
+    def bare(self, name: str, path: KeyPath) -> TreeSpec:
+        if name in COMPOSITES:
+            raise ScenarioError(f"'{name}' needs children: {{{name}: [...]}}", path)
+        if name in DECORATORS:
+            raise ScenarioError(f"'{name}' decorates a child: {{{name}: ...}}", path)
+        if name in ("subtree", "label"):
+            raise ScenarioError(f"'{name}' needs a value: {{{name}: ...}}", path)
+        return self.leaf(name, None, path, path, "", bare=True)
+
+    # composites ----------------------------------------------------------------------------------
+
+    def composite(
+        self, kind: str, value: Any, path: KeyPath, vpath: KeyPath, label: str, chain: tuple[str, ...]
+    ) -> CompositeSpec:
+        if isinstance(value, list):
+            options: Mapping[str, Any] = {"children": value}
+            cpath = vpath
+        elif isinstance(value, Mapping):
+            options = self.long_form(kind, value, vpath)
+            cpath = (*vpath, "children")
+        else:
+            raise ScenarioError(
+                f"{kind} takes a list of children, or a mapping with 'children', not {_kind_of(value)}",
+                vpath,
+            )
+        raw_children = options["children"]
+        if not isinstance(raw_children, list):
+            raise ScenarioError(f"{kind} children must be a list, not {_kind_of(raw_children)}", cpath)
+        if not raw_children:
+            raise ScenarioError(f"{kind} needs at least one child", cpath)
+        children = tuple(self.node(c, (*cpath, i), chain) for i, c in enumerate(raw_children))
+        memory = False
+        if "memory" in options:
+            memory = _bool(options["memory"], (*vpath, "memory"))
+        if kind != "parallel":
+            return CompositeSpec(kind, children, label, path, memory=memory)  # type: ignore[arg-type]
+
+        policy = options.get("policy", "success_on_all")
+        if policy not in PARALLEL_POLICIES:
+            raise ScenarioError(
+                f"unknown parallel policy {policy!r}; one of {', '.join(PARALLEL_POLICIES)}",
+                (*vpath, "policy"),
+                hint=did_you_mean(str(policy), PARALLEL_POLICIES),
+            )
+        if policy == "success_on_one":
+            # py_trees' SuccessOnOne never synchronises: every child is ticked every time.
+            synchronise = False
+            if "synchronise" in options and _bool(options["synchronise"], (*vpath, "synchronise")):
+                raise ScenarioError(
+                    "success_on_one never synchronises (py_trees ticks every child each time); "
+                    "drop 'synchronise'",
+                    (*vpath, "synchronise"),
+                )
+        else:
+            synchronise = True
+            if "synchronise" in options:
+                synchronise = _bool(options["synchronise"], (*vpath, "synchronise"))
+        selected: tuple[int, ...] = ()
+        if policy == "success_on_selected":
+            if "selected" not in options:
+                raise ScenarioError(
+                    "success_on_selected needs 'selected': the indices of the children that must succeed",
+                    vpath,
+                )
+            selected = self.selected(options["selected"], len(children), (*vpath, "selected"))
+        elif "selected" in options:
+            raise ScenarioError(
+                f"'selected' only applies to policy success_on_selected (this parallel is {policy})",
+                (*vpath, "selected"),
+            )
+        return CompositeSpec(
+            "parallel",
+            children,
+            label,
+            path,
+            policy=policy,
+            synchronise=synchronise,
+            selected=selected,
+        )
+
+    @staticmethod
+    def selected(value: Any, n: int, path: KeyPath) -> tuple[int, ...]:
+        if not isinstance(value, list) or not value:
+            raise ScenarioError("'selected' is a non-empty list of child indices", path)
+        out: list[int] = []
+        for i, v in enumerate(value):
+            if not isinstance(v, int) or isinstance(v, bool):
+                raise ScenarioError(f"a child index is an integer, not {_kind_of(v)}", (*path, i))
+            if not 0 <= v < n:
+                raise ScenarioError(
+                    f"child index {v} is out of range: this parallel has {n} children (0..{n - 1})",
+                    (*path, i),
+                )
+            if v in out:
+                raise ScenarioError(f"child index {v} is selected twice", (*path, i))
+            out.append(v)
+        return tuple(out)
+
+    # decorators ----------------------------------------------------------------------------------
+
+    def decorator(
+        self, kind: str, value: Any, path: KeyPath, vpath: KeyPath, label: str, chain: tuple[str, ...]
+    ) -> DecoratorSpec:
+        if not isinstance(value, Mapping):
+            keys = ", ".join(_LONG_FORMS[kind][0])
+            raise ScenarioError(f"{kind} takes a mapping with {keys}, not {_kind_of(value)}", vpath)
+        options = self.long_form(kind, value, vpath)
+        params: dict[str, Any] = {}
+        condition: TreeSpec | None = None
+        if kind == "oneshot":
+            policy = options.get("policy", "on_success")
+            if policy not in ONESHOT_POLICIES:
+                raise ScenarioError(
+                    f"unknown oneshot policy {policy!r}; one of {', '.join(ONESHOT_POLICIES)}",
+                    (*vpath, "policy"),
+                    hint=did_you_mean(str(policy), ONESHOT_POLICIES),
+                )
+            params["policy"] = policy
+        elif kind in ("repeat", "retry", "timeout"):
+            key = "steps" if kind == "timeout" else "times"
+            params[key] = _count(options[key], (*vpath, key))
+        elif kind == "eternal_guard":
+            condition = self.node(options["condition"], (*vpath, "condition"), chain)
+        child = self.node(options["child"], (*vpath, "child"), chain)
+        return DecoratorSpec(kind, child, label, path, FrozenParams(params), condition)
+
+    @staticmethod
+    def long_form(kind: str, value: Mapping[str, Any], vpath: KeyPath) -> Mapping[str, Any]:
+        allowed, required = _LONG_FORMS[kind]
+        for key in value:
+            if key not in allowed:
+                raise ScenarioError(
+                    f"{kind} has no option {key!r}; its options are {', '.join(allowed)}",
+                    (*vpath, key),
+                    hint=did_you_mean(str(key), allowed),
+                )
+        for key in required:
+            if key not in value:
+                raise ScenarioError(f"{kind} needs '{key}'", vpath)
+        return value
+
+    # subtrees ------------------------------------------------------------------------------------
+
+    def subtree(self, name: Any, vpath: KeyPath, chain: tuple[str, ...]) -> TreeSpec:
+        if not isinstance(name, str) or not name:
+            raise ScenarioError(f"subtree takes a tree name, not {_kind_of(name)}", vpath)
+        if name in chain:
+            cycle = " -> ".join((*chain[chain.index(name) :], name))
+            raise ScenarioError(f"subtree cycle: {cycle}", vpath)
+        data, tpath = self.resolve(name, vpath)
+        return self.node(data, tuple(tpath), (*chain, name))
+
+    # leaves --------------------------------------------------------------------------------------
+
+    def leaf(
+        self, name: str, value: Any, path: KeyPath, vpath: KeyPath, label: str, *, bare: bool = False
+    ) -> LeafSpec:
+        if ":" in name or name in self.registry:
+            cls = self.registry.get(name, vpath)
+        else:
+            raise ScenarioError(
+                f"unknown tree node '{name}': not a composite, decorator, subtree or behaviour node",
+                vpath,
+                hint=did_you_mean(name, [*self.registry.names(), *KEYWORDS]),
+            )
+        shorthand = False
+        if value is None:
+            raw: dict[str, Any] = {}
+        elif isinstance(value, Mapping):
+            raw = dict(value)
+        elif cls.primary is not None:
+            raw = {cls.primary: value}
+            shorthand = True
+        else:
+            names = ", ".join(cls.Params.model_fields) or "none"
+            raise ScenarioError(
+                f"node '{name}' takes its parameters as a mapping (it has no primary parameter; "
+                f"parameters: {names}), not {_kind_of(value)}",
+                vpath,
+            )
+
+        def where(loc: tuple[str | int, ...]) -> KeyPath:
+            if bare:
+                return vpath
+            if shorthand and loc and loc[0] == cls.primary:
+                return (*vpath, *loc[1:])
+            return (*vpath, *loc)
+
+        params = self.params(cls, name, raw, where)
+        try:
+            cls(params).setup(self.world)
+        except ScenarioError as exc:
+            # The node names the parameter relative to its params; anchor it in the document.
+            raise ScenarioError(exc.message, where(tuple(exc.path)), exc.location, exc.hint) from None
+        return LeafSpec(cls, params, label, path)
+
+    @staticmethod
+    def params(
+        cls: type[Node],
+        name: str,
+        raw: dict[str, Any],
+        where: Callable[[tuple[str | int, ...]], KeyPath],
+    ) -> NodeParams:
+        for key in raw:
+            if not isinstance(key, str):
+                raise ScenarioError(f"parameter names are strings, not {_kind_of(key)} {key!r}", where(()))
+        try:
+            text = json.dumps(raw, allow_nan=True)
+        except (TypeError, ValueError) as exc:
+            raise ScenarioError(f"parameters of '{name}' must be plain values: {exc}", where(())) from None
+        try:
+            # JSON-mode validation: YAML gives lists where a node declares tuples, and strict
+            # JSON validation accepts arrays for both while still refusing "3" for a number.
+            return cls.Params.model_validate_json(text)
+        except ValidationError as exc:
+            raise _param_error(cls, name, raw, exc, where) from None
+
+
+def _param_error(
+    cls: type[Node],
+    name: str,
+    raw: Mapping[str, Any],
+    exc: ValidationError,
+    where: Callable[[tuple[str | int, ...]], KeyPath],
+) -> ScenarioError:
+    errors = exc.errors(include_url=False)
+    rank = {"extra_forbidden": 0, "missing": 1}
+    errors.sort(key=lambda e: rank.get(str(e["type"]), 2))
+    err = errors[0]
+    loc = tuple(err["loc"])
+    more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+    fields = list(cls.Params.model_fields)
+    if err["type"] == "extra_forbidden":
+        known = ", ".join(fields) or "none"
+        return ScenarioError(
+            f"node '{name}' has no parameter '{loc[0]}' (its parameters: {known}){more}",
+            where(loc),
+            hint=did_you_mean(str(loc[0]), fields),
+        )
+    if err["type"] == "missing":
+        if len(loc) == 1:
+            return ScenarioError(f"node '{name}' needs parameter '{loc[0]}'{more}", where(()))
+        return ScenarioError(f"node '{name}': {'.'.join(map(str, loc))} is required{more}", where(loc[:-1]))
+    value = err.get("input")
+    shown = f" (got {value!r})" if not isinstance(value, Mapping | list) else ""
+    pname = ".".join(str(p) for p in loc) or "parameters"
+    return ScenarioError(f"node '{name}' parameter {pname}: {err['msg']}{shown}{more}", where(loc))
+
+
+def _bool(value: Any, path: KeyPath) -> bool:
+    if not isinstance(value, bool):
+        raise ScenarioError(f"expected true or false, not {_kind_of(value)} {value!r}", path)
+    return value
+
+
+def _count(value: Any, path: KeyPath) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        if isinstance(value, float) and math.isfinite(value) and value.is_integer():
+            raise ScenarioError(f"expected a whole number, not {value!r} (write {int(value)})", path)
+        raise ScenarioError(f"expected a whole number >= 1, not {_kind_of(value)} {value!r}", path)
+    if value < 1:
+        raise ScenarioError(f"must be at least 1, got {value}", path)
+    return value
+
+
+def _kind_of(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, int | float):
+        return "a number"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, list | tuple):
+        return "a list"
+    if isinstance(value, Mapping):
+        return "a mapping"
+    return type(value).__name__

@@ -1,0 +1,316 @@
+"""Cross-reference checks that run once a scenario's format is valid.
+
+The pydantic model checks each value on its own; these checks relate values to each other:
+``phases.initial`` and every switch ``to`` name a phase, every switch condition names a declared
+signal of the right kind, gradient sources and relays name predicates and roles that exist, signal
+names do not shadow a built-in blackboard key, and every phase's tree resolves -- inline
+``trees:`` first, then the shipped library ``swarmbt/trees/<name>.yaml`` -- and parses, with each
+behaviour node checked against the scenario's signals, roles and phases. Inline trees that nothing
+uses are parsed too, so their mistakes are not hidden. Independent mistakes are collected and
+reported together; phases that no switch rule can reach and unused trees are warnings, not errors
+(a scenario under construction often has them).
+
+Errors here carry key paths only; :func:`swarmbt.scenario.loader.locate` turns them into file,
+line and column, including lines of library tree files.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from swarmbt.bt.node import WorldInfo
+from swarmbt.errors import KeyPath, ScenarioError, ScenarioWarning, did_you_mean
+from swarmbt.scenario.explain import combine
+from swarmbt.scenario.model import Condition, Scenario
+from swarmbt.scenario.yamlsafe import PositionMap, load_yaml_file
+from swarmbt.world.signals import source_predicates
+
+if TYPE_CHECKING:
+    from swarmbt.bt.spec import TreeSpec
+
+LIBRARY_DIR = Path(__file__).resolve().parent.parent / "trees"
+"""The shipped tree library: one tree per ``<name>.yaml``, whose top level is the tree's root node."""
+
+# The built-in blackboard keys (docs/architecture.md): a signal of the same name would overwrite one.
+RESERVED_KEYS = frozenset(
+    {
+        "role",
+        "puller",
+        "phase",
+        "phase_since",
+        "carrying",
+        "delivered",
+        "cmd_x",
+        "cmd_y",
+        "force_x",
+        "force_y",
+    }
+)
+
+
+class TreeLibrary:
+    """Finds named trees: the scenario's inline ``trees:`` first, then the library folder.
+
+    Used as the ``resolve`` callback of :func:`swarmbt.bt.spec.parse_tree`. Library files are read
+    once and their positions are added to ``positions`` under ``("trees", name)``, so an error deep
+    in a library tree is reported at its own file and line.
+    """
+
+    def __init__(
+        self, inline: Mapping[str, Any], positions: PositionMap, directory: Path | None = LIBRARY_DIR
+    ) -> None:
+        self.inline = dict(inline)
+        self.positions = positions
+        self.directory = directory
+        self._library: dict[str, Any] = {}
+        self.resolved: set[str] = set()
+
+    def library_names(self) -> list[str]:
+        if self.directory is None or not self.directory.is_dir():
+            return []
+        return sorted(p.stem for p in self.directory.glob("*.yaml"))
+
+    def names(self) -> list[str]:
+        """Every tree name this scenario can use."""
+        return sorted(set(self.inline) | set(self.library_names()))
+
+    def __call__(self, name: str, path_of_reference: KeyPath) -> tuple[Any, KeyPath]:
+        key_path: KeyPath = ("trees", name)
+        self.resolved.add(name)
+        if name in self.inline:
+            return self.inline[name], key_path
+        if name in self._library:
+            return self._library[name], key_path
+        if self.directory is not None and name in self.library_names():
+            data, positions = load_yaml_file(self.directory / f"{name}.yaml")
+            self.positions.update(positions.rebased(key_path))
+            self._library[name] = data
+            return data, key_path
+        known = self.names()
+        listed = ", ".join(known) if known else "none"
+        raise ScenarioError(
+            f"unknown tree '{name}' (not under trees: and not in the tree library; known trees: {listed})",
+            tuple(path_of_reference),
+            hint=did_you_mean(name, known),
+        )
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """What the checks produce besides errors: parsed trees by name, and warnings."""
+
+    trees: dict[str, TreeSpec]
+    warnings: tuple[str, ...]
+
+
+def _condition_errors(
+    cond: Condition, path: KeyPath, kinds: Mapping[str, str], errors: list[ScenarioError]
+) -> None:
+    if cond.signal is not None:
+        kind = kinds.get(cond.signal)
+        if kind is None:
+            errors.append(
+                ScenarioError(
+                    f"unknown signal '{cond.signal}'" + _declared(kinds, "gradient"),
+                    (*path, "signal"),
+                    hint=did_you_mean(cond.signal, [k for k, v in kinds.items() if v == "gradient"]),
+                )
+            )
+        elif kind != "gradient":
+            errors.append(
+                ScenarioError(
+                    f"'{cond.signal}' is a flood; a flood condition is written {{flood: {cond.signal}}}",
+                    (*path, "signal"),
+                )
+            )
+    if cond.flood is not None:
+        kind = kinds.get(cond.flood)
+        if kind is None:
+            errors.append(
+                ScenarioError(
+                    f"unknown flood '{cond.flood}'" + _declared(kinds, "flood"),
+                    (*path, "flood"),
+                    hint=did_you_mean(cond.flood, [k for k, v in kinds.items() if v == "flood"]),
+                )
+            )
+        elif kind != "flood":
+            errors.append(
+                ScenarioError(
+                    f"'{cond.flood}' is a gradient; test it with {{signal: {cond.flood}, zero_for: K}} "
+                    "(or nonzero_for, above, below)",
+                    (*path, "flood"),
+                )
+            )
+    for key, parts in (("all", cond.all_), ("any", cond.any_)):
+        for i, part in enumerate(parts or ()):
+            _condition_errors(part, (*path, key, i), kinds, errors)
+    if cond.not_ is not None:
+        _condition_errors(cond.not_, (*path, "not"), kinds, errors)
+
+
+def _declared(kinds: Mapping[str, str], kind: str) -> str:
+    names = sorted(k for k, v in kinds.items() if v == kind)
+    return f"; declared {kind}s: {', '.join(names)}" if names else f"; no {kind} is declared under signals:"
+
+
+def _signal_errors(model: Scenario) -> list[ScenarioError]:
+    errors: list[ScenarioError] = []
+    roles = model.swarm.roles
+    sources = source_predicates(roles)
+    relays = [*roles, "all"]
+    for name, spec in model.signals.items():
+        base: KeyPath = ("signals", name)
+        if name in RESERVED_KEYS:
+            errors.append(
+                ScenarioError(
+                    f"signal name '{name}' is a built-in blackboard key; choose another name", base
+                )
+            )
+        relay: str | list[str]
+        if spec.gradient is not None:
+            g = spec.gradient
+            gbase: KeyPath = (*base, "gradient")
+            listed = [g.source] if isinstance(g.source, str) else list(g.source)
+            if not listed:
+                errors.append(ScenarioError("a gradient needs at least one source", (*gbase, "source")))
+            for i, src in enumerate(listed):
+                if src not in sources:
+                    where = (*gbase, "source") if isinstance(g.source, str) else (*gbase, "source", i)
+                    errors.append(
+                        ScenarioError(
+                            f"unknown gradient source '{src}'; sources are {', '.join(sources)}",
+                            where,
+                            hint=did_you_mean(src, sources),
+                        )
+                    )
+            relay, rbase = g.relay, (*gbase, "relay")
+        else:
+            assert spec.flood is not None
+            relay, rbase = spec.flood.relay, (*base, "flood", "relay")
+        names = [relay] if isinstance(relay, str) else list(relay)
+        for i, r in enumerate(names):
+            if r not in relays:
+                where = rbase if isinstance(relay, str) else (*rbase, i)
+                errors.append(
+                    ScenarioError(
+                        f"relay '{r}' is not a role (roles: {', '.join(roles)}; or 'all')",
+                        where,
+                        hint=did_you_mean(r, relays),
+                    )
+                )
+    return errors
+
+
+def _phase_errors(model: Scenario) -> list[ScenarioError]:
+    errors: list[ScenarioError] = []
+    phases = model.phases.phases
+    names = list(phases)
+    kinds = {name: spec.kind for name, spec in model.signals.items()}
+    if model.phases.initial not in phases:
+        errors.append(
+            ScenarioError(
+                f"initial phase '{model.phases.initial}' is not a phase (phases: {', '.join(names)})",
+                ("phases", "initial"),
+                hint=did_you_mean(model.phases.initial, names),
+            )
+        )
+    for pname, phase in phases.items():
+        for i, rule in enumerate(phase.switch):
+            rpath: KeyPath = ("phases", pname, "switch", i)
+            if rule.to not in phases:
+                errors.append(
+                    ScenarioError(
+                        f"switch to unknown phase '{rule.to}' (phases: {', '.join(names)})",
+                        (*rpath, "to"),
+                        hint=did_you_mean(rule.to, names),
+                    )
+                )
+            _condition_errors(rule.when, (*rpath, "when"), kinds, errors)
+    return errors
+
+
+def unreachable_phases(model: Scenario) -> list[str]:
+    """Phases no chain of switch rules leads to from the initial phase, in declaration order."""
+    phases = model.phases.phases
+    if model.phases.initial not in phases:
+        return []
+    seen = {model.phases.initial}
+    todo = [model.phases.initial]
+    while todo:
+        for rule in phases[todo.pop()].switch:
+            if rule.to in phases and rule.to not in seen:
+                seen.add(rule.to)
+                todo.append(rule.to)
+    return [p for p in phases if p not in seen]
+
+
+def world_info(model: Scenario) -> WorldInfo:
+    """What behaviour nodes are checked against when their trees parse."""
+    return WorldInfo(
+        signals={name: spec.kind for name, spec in model.signals.items()},
+        roles=model.swarm.roles,
+        robots=model.swarm.robots,
+        pullers=model.swarm.pullers,
+        phases=tuple(model.phases.phases),
+    )
+
+
+def _parse_trees(
+    model: Scenario, library: TreeLibrary, errors: list[ScenarioError], notes: list[str]
+) -> dict[str, TreeSpec]:
+    """Parse every phase's tree; then every inline tree nothing used, so a typo in a tree that is
+    not wired up yet is still reported (its spec is not kept; it earns a warning)."""
+    from swarmbt.bt.spec import parse_tree
+
+    world = world_info(model)
+    trees: dict[str, TreeSpec] = {}
+    failed: set[str] = set()
+    for pname, phase in model.phases.phases.items():
+        name = phase.tree
+        if name in trees or name in failed:
+            continue
+        try:
+            data, key_path = library(name, ("phases", pname, "tree"))
+            trees[name] = parse_tree(data, key_path, resolve=library, world=world)
+        except ScenarioError as exc:
+            failed.add(name)
+            errors.append(exc)
+    for name in sorted(set(library.inline) - library.resolved):
+        notes.append(f"trees.{name}: tree '{name}' is not used by any phase or subtree")
+        try:
+            parse_tree(library.inline[name], ("trees", name), resolve=library, world=world)
+        except ScenarioError as exc:
+            errors.append(exc)
+    return trees
+
+
+def check_scenario(
+    model: Scenario,
+    data: Mapping[str, Any],
+    positions: PositionMap,
+    *,
+    library_dir: Path | None = LIBRARY_DIR,
+) -> CheckResult:
+    """Run every cross-reference check; raise one (combined) :class:`ScenarioError`, or return the
+    parsed trees and the warnings. Warnings are also issued as :class:`ScenarioWarning`.
+
+    ``positions`` gains the positions of any library tree that was read.
+    """
+    errors = _signal_errors(model) + _phase_errors(model)
+    inline = data.get("trees") or {}
+    library = TreeLibrary(inline if isinstance(inline, Mapping) else {}, positions, library_dir)
+    notes = [
+        f"phases.{p}: phase '{p}' is unreachable: no switch rule leads to it from the initial phase "
+        f"'{model.phases.initial}'"
+        for p in unreachable_phases(model)
+    ]
+    trees = _parse_trees(model, library, errors, notes)
+    if errors:
+        raise combine(errors)
+    for note in notes:
+        warnings.warn(note, ScenarioWarning, stacklevel=3)
+    return CheckResult(trees, tuple(notes))

@@ -1,0 +1,3 @@
+# expect-line: 1
+# expect: empty
+# nothing but comments here

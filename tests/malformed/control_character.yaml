@@ -1,0 +1,3 @@
+# expect-line: 3
+# expect: U+0007
+name: bell

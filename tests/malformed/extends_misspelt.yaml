@@ -1,0 +1,3 @@
+# expect-line: 3
+# expect: did you mean 'tiny.yaml'?
+extends: base/tiny.yml

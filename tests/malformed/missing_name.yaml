@@ -1,0 +1,7 @@
+# expect-line: 3
+# expect: missing required key 'name'
+phases:
+  initial: search
+  search: {tree: search}
+trees:
+  search: hold_position

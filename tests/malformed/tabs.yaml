@@ -1,0 +1,4 @@
+# expect-line: 4
+# expect: tab
+swarm:
+	robots: 4

@@ -1,0 +1,6 @@
+# expect-line: 6
+# expect: tab is used for indentation
+extends: base/tiny.yaml
+swarm:
+  robots: 4
+	 pullers: 1

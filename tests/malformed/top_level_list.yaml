@@ -1,0 +1,4 @@
+# expect-line: 3
+# expect: top level must be a mapping
+- name: case
+- phases: {}
