@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Callable, Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -75,7 +75,7 @@ class Simulation:
         if runner_factory is None:
             from swarmbt.bt.runner import build_runner
 
-            factory = build_runner
+            factory = cast(RunnerFactory, build_runner)
         else:
             factory = runner_factory
         if executor not in EXECUTORS:
