@@ -403,3 +403,16 @@ def test_every_shipped_scenario_loads(path: Path) -> None:
     assert loaded.trees
     for phase in loaded.model.phases.phases.values():
         assert phase.tree in loaded.trees
+
+
+def test_content_hash_covers_the_library_trees_a_scenario_uses(tmp_path: Path) -> None:
+    lib = tmp_path / "trees"
+    lib.mkdir()
+    (lib / "wander.yaml").write_text("random_walk: {turn_chance: 0.1}\n")
+    text = "name: t\nphases: {initial: p, p: {tree: wander}}\n"
+    first = load_scenario_text(text, library_dir=lib).content_hash
+    (lib / "wander.yaml").write_text("random_walk: {turn_chance: 0.2}\n")
+    second = load_scenario_text(text, library_dir=lib).content_hash
+    assert first != second
+    (lib / "unused.yaml").write_text("hold_position\n")
+    assert load_scenario_text(text, library_dir=lib).content_hash == second

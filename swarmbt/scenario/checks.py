@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -69,6 +69,10 @@ class TreeLibrary:
         self._library: dict[str, Any] = {}
         self.resolved: set[str] = set()
 
+    def used_library(self) -> dict[str, Any]:
+        """Library trees that were resolved (inline trees of the same name take precedence)."""
+        return {k: v for k, v in self._library.items() if k in self.resolved and k not in self.inline}
+
     def library_names(self) -> list[str]:
         if self.directory is None or not self.directory.is_dir():
             return []
@@ -105,6 +109,8 @@ class CheckResult:
 
     trees: dict[str, TreeSpec]
     warnings: tuple[str, ...]
+    library_trees: dict[str, Any] = field(default_factory=dict)
+    """The library trees this scenario used, as read: part of its content hash."""
 
 
 def _condition_errors(
@@ -313,4 +319,4 @@ def check_scenario(
         raise combine(errors)
     for note in notes:
         warnings.warn(note, ScenarioWarning, stacklevel=3)
-    return CheckResult(trees, tuple(notes))
+    return CheckResult(trees, tuple(notes), dict(sorted(library.used_library().items())))

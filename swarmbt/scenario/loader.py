@@ -74,9 +74,13 @@ class LoadedScenario:
     positions: PositionMap = field(default_factory=PositionMap, compare=False, repr=False)
 
 
-def content_hash(data: dict[str, Any]) -> str:
-    """SHA-256 of the canonical JSON of ``data`` without ``extends`` (sorted keys, no spaces)."""
+def content_hash(data: dict[str, Any], library_trees: dict[str, Any] | None = None) -> str:
+    """SHA-256 of the canonical JSON of ``data`` without ``extends`` (sorted keys, no spaces),
+    together with the library trees it uses, so that editing a shipped tree changes the hash of
+    every scenario that runs it (a results database keyed on the hash then reruns those)."""
     body = {k: v for k, v in data.items() if k != "extends"}
+    if library_trees:
+        body = {"scenario": body, "library_trees": library_trees}
     text = json.dumps(body, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
@@ -263,7 +267,7 @@ def build_scenario(
         path=path,
         data=data,
         trees=result.trees,
-        content_hash=content_hash(data),
+        content_hash=content_hash(data, result.library_trees),
         warnings=result.warnings,
         positions=positions,
     )
