@@ -26,7 +26,7 @@ from typer.core import TyperGroup
 from swarmbt import __version__
 from swarmbt.errors import MissingExtraError, ResultsError, ScenarioError, SwarmBTError
 
-from . import behaviors, output, pictures, run, scenario
+from . import behaviors, experiments, output, pictures, run, scenario
 from .options import DEBUG_KEY, DebugOpt
 
 BAD_INPUT: tuple[type[SwarmBTError], ...] = (ScenarioError, ResultsError, MissingExtraError)
@@ -100,6 +100,9 @@ app.command("schema")(scenario.schema)
 app.command("behaviors")(behaviors.behaviors)
 app.command("snapshot")(pictures.snapshot)
 app.command("animate")(pictures.animate)
+app.command("sweep")(experiments.sweep)
+app.command("report")(experiments.report)
+app.command("reproduce")(experiments.reproduce)
 
 
 def main() -> None:

@@ -1,0 +1,535 @@
+"""Experiment commands: ``sweep`` (grid × seeds into a results database), ``report``, ``reproduce``.
+
+Each command is a thin layer over :mod:`swarmbt.experiments`: it builds the executor the options
+ask for, shows the library's progress reports as a rich progress bar on stderr, and prints tables
+(or one JSON document) at the end. An interrupted sweep (Ctrl-C, or SIGTERM from a batch system)
+keeps every committed run and exits with 130 after saying how to resume.
+"""
+
+from __future__ import annotations
+
+import signal
+import time
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from pathlib import Path
+from types import FrameType
+from typing import Annotated, Any
+
+import typer
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
+from rich.table import Table
+from rich.text import Text
+
+from swarmbt.experiments.executors import SweepExecutor
+from swarmbt.experiments.report import NEAR_LIMIT, Report, Series, Stats
+from swarmbt.experiments.reproduce import Comparison
+from swarmbt.experiments.runner import ScenarioCount, SweepInterrupted, SweepOutcome, SweepProgress
+from swarmbt.experiments.sweepfile import Sweep
+from swarmbt.experiments.work import DEFAULT_CHUNK
+
+from . import output
+from .options import DebugOpt, JsonOpt
+
+EXIT_INTERRUPTED = 130
+"""Exit code of a sweep stopped by Ctrl-C or SIGTERM (128 + SIGINT, as shells report it)."""
+
+SweepArg = Annotated[
+    Path, typer.Argument(help="Sweep YAML file.", show_default=False, metavar="SWEEP.yaml")
+]
+DbArg = Annotated[Path, typer.Argument(help="Results database (SQLite).", show_default=False, metavar="DB")]
+DbOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--db", help="Results database (default: ./results/<sweep name>.sqlite).", show_default=False
+    ),
+]
+WorkersOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--workers",
+        "-w",
+        help="Worker processes (default: all cores). 1 runs in this process; with --dask local, the "
+        "cluster's worker count.",
+        min=1,
+        show_default=False,
+    ),
+]
+DaskOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--dask",
+        help="Run on Dask: a scheduler address (tcp://host:8786) or 'local' for a LocalCluster "
+        "(needs the dask extra).",
+        metavar="ADDRESS|local",
+        show_default=False,
+    ),
+]
+ChunkOpt = Annotated[
+    int,
+    typer.Option("--chunk", help="Most seeds per work unit (one batched simulation).", min=1),
+]
+PlotsOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--plots",
+        help="Write Fig. 5's plots (success_rate.png, time_found.png, return_rate.png) into DIR "
+        "(needs the plot extra).",
+        metavar="DIR",
+        show_default=False,
+    ),
+]
+CsvOpt = Annotated[
+    Path | None,
+    typer.Option("--csv", help="Also export every run to this CSV file.", metavar="FILE", show_default=False),
+]
+ParquetOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--parquet",
+        help="Also export every run to this Parquet file (needs the parquet extra).",
+        metavar="FILE",
+        show_default=False,
+    ),
+]
+NearOpt = Annotated[
+    float,
+    typer.Option("--near", help="Food distances up to this many metres make up regions r1–r3.", min=0.0),
+]
+ExperimentArg = Annotated[
+    str, typer.Argument(help="The published evaluation to rerun (hoff2010).", metavar="EXPERIMENT")
+]
+PaperRunsOpt = Annotated[
+    int,
+    typer.Option("--runs", "-n", help="Runs per data point (seeds 0 … N-1); the paper used 100.", min=1),
+]
+
+
+# -- sweep ----------------------------------------------------------------------------------------------
+
+
+def sweep(
+    sweep_file: SweepArg,
+    db: DbOpt = None,
+    workers: WorkersOpt = None,
+    dask: DaskOpt = None,
+    chunk: ChunkOpt = DEFAULT_CHUNK,
+    debug: DebugOpt = False,
+) -> None:
+    """Run every scenario × grid point × seed of SWEEP.yaml into a resumable results database.
+
+    Runs already in the database are skipped, so rerunning a finished sweep does nothing and
+    rerunning an interrupted one (Ctrl-C, SIGKILL, a lost node) runs only what is missing. Each
+    finished unit of work is committed at once: a kill never loses a committed run.
+
+    Example: `swarmbt sweep scenarios/hoff2010-sweep.yaml --workers 2`
+    """
+    from swarmbt.experiments.runner import default_db_path
+    from swarmbt.experiments.sweepfile import load_sweep
+
+    loaded = load_sweep(sweep_file)
+    output.warnings(loaded.warnings)
+    path = db if db is not None else default_db_path(loaded)
+    outcome = _run(loaded, path, workers=workers, dask=dask, chunk=chunk)
+    console = output.out()
+    console.print(_counts_table(loaded.name, outcome.counts))
+    console.print(_outcome_line(outcome), soft_wrap=True)
+    console.print(Text(f"next: swarmbt report {outcome.db}"), soft_wrap=True)
+
+
+def _run(loaded: Sweep, path: Path, *, workers: int | None, dask: str | None, chunk: int) -> SweepOutcome:
+    """Open the database, run the sweep with a progress display; exit 130 when interrupted."""
+    from swarmbt.experiments.executors import make_executor
+    from swarmbt.experiments.runner import run_sweep
+    from swarmbt.experiments.store import ResultsStore
+
+    executor = make_executor(workers=workers, dask=dask)
+    with ResultsStore.open(path, create=True) as store, _progress(loaded, executor) as progress:
+        try:
+            with _sigterm_as_interrupt():
+                outcome = run_sweep(loaded, store, executor, chunk=chunk, progress=progress)
+        except SweepInterrupted as stop:
+            progress.close()
+            output.error(str(stop))
+            raise typer.Exit(EXIT_INTERRUPTED) from None
+    versions = outcome.versions
+    if len(versions) > 1:
+        output.warnings(
+            [f"{outcome.db} holds runs of several swarmbt versions ({', '.join(versions)}); runs are "
+             "skipped by scenario hash and seed, whatever version made them"]
+        )
+    return outcome
+
+
+@contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """Treat SIGTERM (a batch system's "time is up") like Ctrl-C while a sweep runs."""
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        raise KeyboardInterrupt
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+class _Display:
+    """The progress callback: a rich bar on a terminal, a plain line every half minute otherwise."""
+
+    LOG_EVERY = 30.0
+
+    def __init__(self, sweep: Sweep, executor: SweepExecutor) -> None:
+        self.sweep = sweep
+        self.executor = executor
+        self.console = output.err()
+        self.bar: Progress | None = None
+        self.task: Any = None
+        self.last_log = 0.0
+        self.started = False
+
+    def open(self) -> None:
+        if self.console.is_terminal:
+            self.bar = Progress(
+                TextColumn("[bold]{task.description}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("runs"),
+                TimeElapsedColumn(),
+                TextColumn("eta"),
+                TimeRemainingColumn(),
+                TextColumn("{task.fields[found]}"),
+                console=self.console,
+                transient=True,
+            )
+            self.bar.start()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+            self.bar = None
+
+    def __call__(self, p: SweepProgress) -> None:
+        found = _found_text(p.counts)
+        if not self.started:
+            self.started = True
+            resumed = f", {p.skipped} already in the database" if p.skipped else ""
+            self.console.print(
+                Text(f"sweep {p.sweep}: {p.total} runs{resumed}; running {self.executor.describe()}"), soft_wrap=True
+            )
+        if self.bar is not None:
+            if self.task is None:
+                self.task = self.bar.add_task(p.sweep, total=p.total, completed=p.completed, found=found)
+            else:
+                self.bar.update(self.task, completed=p.completed, found=found)
+            return
+        now = time.monotonic()
+        if p.done and (now - self.last_log >= self.LOG_EVERY or p.completed == p.total):
+            self.last_log = now
+            pct = 100.0 * p.completed / p.total if p.total else 100.0
+            self.console.print(
+                Text(f"{p.sweep}: {p.completed}/{p.total} runs ({pct:.0f}%), {p.elapsed:.0f} s; {found}"),
+                soft_wrap=True,
+            )
+
+
+@contextmanager
+def _progress(sweep: Sweep, executor: SweepExecutor) -> Iterator[_Display]:
+    display = _Display(sweep, executor)
+    display.open()
+    try:
+        yield display
+    finally:
+        display.close()
+
+
+def _found_text(counts: Mapping[str, ScenarioCount]) -> str:
+    return " · ".join(f"{name} {c.found}/{c.runs} found" for name, c in counts.items())
+
+
+def _counts_table(name: str, counts: Mapping[str, ScenarioCount]) -> Table:
+    table = Table(title=f"sweep {name}")
+    table.add_column("scenario")
+    for header in ("runs", "of", "found", "success"):
+        table.add_column(header, justify="right")
+    for scenario, c in counts.items():
+        table.add_row(scenario, str(c.runs), str(c.total), str(c.found), _pct(c.success_rate))
+    return table
+
+
+def _outcome_line(o: SweepOutcome) -> Text:
+    parts = [f"{o.done} new run{'s' if o.done != 1 else ''}"]
+    if o.skipped:
+        parts.append(f"{o.skipped} already in the database")
+    parts.append(f"{o.elapsed:.1f} s {o.executor}")
+    if o.done and o.worker_seconds:
+        parts.append(f"{o.worker_seconds:.1f} worker-seconds")
+    return Text(f"{'; '.join(parts)}; results in {o.db}")
+
+
+# -- report ---------------------------------------------------------------------------------------------
+
+
+def report(
+    db: DbArg,
+    as_json: JsonOpt = False,
+    plots: PlotsOpt = None,
+    csv: CsvOpt = None,
+    parquet: ParquetOpt = None,
+    near: NearOpt = NEAR_LIMIT,
+    debug: DebugOpt = False,
+) -> None:
+    """The paper-style table and Fig. 5 from a results database.
+
+    Per algorithm (scenario): success rate and time food found (mean ± sd) for the food in r1–r3
+    (distance ≤ --near) and anywhere; then, per food distance, success rate, time found and return
+    rate. --plots DIR writes the three figures of Fig. 5 as PNG files; --json prints the numbers as
+    one JSON document instead of tables.
+
+    Example: `swarmbt report results/hoff2010.sqlite --plots docs/img/hoff2010`
+    """
+    from swarmbt.experiments.report import load_report
+
+    result = load_report(db, near_limit=near)
+    _exports(db, csv=csv, parquet=parquet, quiet=as_json)
+    written = _plots(result, plots)
+    if as_json:
+        doc = result.to_json()
+        doc["plots"] = [str(p) for p in written]
+        output.print_json(doc)
+        return
+    print_report(result)
+    for p in written:
+        output.out().print(Text(f"wrote {p}"), soft_wrap=True)
+
+
+def _exports(db: Path, *, csv: Path | None, parquet: Path | None, quiet: bool) -> None:
+    if csv is None and parquet is None:
+        return
+    from swarmbt.experiments.store import ResultsStore
+
+    console = output.err() if quiet else output.out()
+    with ResultsStore.open(db) as store:
+        if csv is not None:
+            n = store.export_csv(csv)
+            console.print(Text(f"wrote {n} runs to {csv}"), soft_wrap=True)
+        if parquet is not None:
+            n = store.export_parquet(parquet)
+            console.print(Text(f"wrote {n} runs to {parquet}"), soft_wrap=True)
+
+
+def _plots(result: Report, folder: Path | None) -> list[Path]:
+    if folder is None:
+        return []
+    from swarmbt.experiments.figures import write_figures
+
+    return write_figures(result, folder)
+
+
+def print_report(result: Report) -> None:
+    """The overall table, then one table per algorithm by food distance."""
+    console = output.out()
+    if not result.series:
+        console.print(Text(f"{result.source}: no runs yet"))
+        return
+    console.print(overall_table(result))
+    for series in result.series:
+        console.print(distance_table(series))
+    reach = [
+        f"{s.label} ≥ {result.threshold:.0%} up to {_metres(s.reach)}" for s in result.series
+    ]
+    console.print(Text("reach (largest distance with success ≥ threshold): " + "; ".join(reach)),
+                  soft_wrap=True)
+
+
+def overall_table(result: Report) -> Table:
+    table = Table(
+        title=f"{result.runs} runs" + (f" of {', '.join(result.sweeps)}" if result.sweeps else ""),
+        caption=f"r1–r3: food at most {result.near_limit:g} m from the nest; time found: mean ± sd "
+        "steps over the runs that found it",
+    )
+    table.add_column("algorithm")
+    table.add_column("r1–r3\nsuccess", justify="right")
+    table.add_column("r1–r3\ntime found", justify="right")
+    table.add_column("whole range\nsuccess", justify="right")
+    table.add_column("whole range\ntime found", justify="right")
+    table.add_column("runs", justify="right")
+    for s in result.series:
+        table.add_row(
+            s.label,
+            _pct(s.near.success_rate),
+            _pm(s.near.time_found_mean, s.near.time_found_sd),
+            _pct(s.whole.success_rate),
+            _pm(s.whole.time_found_mean, s.whole.time_found_sd),
+            str(s.whole.runs),
+        )
+    return table
+
+
+def distance_table(series: Series) -> Table:
+    table = Table(title=f"{series.label} by food distance")
+    for header, justify in (
+        ("distance (m)", "right"),
+        ("runs", "right"),
+        ("success", "right"),
+        ("time found", "right"),
+        ("return rate (/step)", "right"),
+        ("found in phase", "left"),
+    ):
+        table.add_column(header, justify=justify)  # type: ignore[arg-type]
+    for d, st in series.by_distance:
+        table.add_row(
+            f"{d:g}",
+            str(st.runs),
+            _pct(st.success_rate),
+            _pm(st.time_found_mean, st.time_found_sd),
+            _pm(st.return_rate_mean, st.return_rate_sd, "{:.3g}"),
+            _phases(st),
+        )
+    return table
+
+
+def _phases(st: Stats) -> str:
+    return ", ".join(f"{k} {v}" for k, v in st.found_in_phase.items()) or "—"
+
+
+def _pct(x: float | None) -> str:
+    return "—" if x is None else f"{100 * x:.0f}%"
+
+
+def _pm(mean: float | None, sd: float | None, fmt: str = "{:.0f}") -> str:
+    if mean is None:
+        return "—"
+    return f"{fmt.format(mean)} ± {fmt.format(sd or 0.0)}"
+
+
+def _metres(x: float | None) -> str:
+    return "—" if x is None else f"{x:g} m"
+
+
+# -- reproduce ------------------------------------------------------------------------------------------
+
+
+def reproduce(
+    name: ExperimentArg,
+    runs: PaperRunsOpt = 100,
+    db: DbOpt = None,
+    workers: WorkersOpt = None,
+    dask: DaskOpt = None,
+    chunk: ChunkOpt = DEFAULT_CHUNK,
+    plots: PlotsOpt = None,
+    as_json: JsonOpt = False,
+    debug: DebugOpt = False,
+) -> None:
+    """Rerun a published evaluation and print our numbers beside the paper's.
+
+    hoff2010 runs the shipped sweep (gradient, sweeper and adaptive × food distance 1–4 m in
+    0.25 m steps × RUNS seeds) into a resumable database, then prints the paper's table beside ours,
+    the region boundaries our runs show (r2: gradient still succeeds in half its runs; r3: sweeper
+    does) and the phase in which the adaptive swarm found the food at each distance.
+
+    Example: `swarmbt reproduce hoff2010 --runs 100 --workers 2 --plots docs/img/hoff2010`
+    """
+    from swarmbt.experiments.report import load_report
+    from swarmbt.experiments.reproduce import compare, experiment, experiment_sweep
+    from swarmbt.experiments.runner import default_db_path
+
+    exp = experiment(name)
+    loaded = experiment_sweep(exp, runs=runs)
+    output.warnings(loaded.warnings)
+    path = db if db is not None else default_db_path(loaded)
+    outcome = _run(loaded, path, workers=workers, dask=dask, chunk=chunk)
+    result = load_report(path, keys=loaded.keys())
+    comparison = compare(exp, result)
+    written = _plots(result, plots)
+    if as_json:
+        doc = comparison.to_json()
+        doc["sweep"] = outcome.to_json()
+        doc["plots"] = [str(p) for p in written]
+        output.print_json(doc)
+        return
+    console = output.out()
+    console.print(Text(exp.title, style="bold"), soft_wrap=True)
+    console.print(_outcome_line(outcome), soft_wrap=True)
+    console.print(comparison_table(comparison))
+    console.print(boundaries_text(comparison), soft_wrap=True)
+    if comparison.adaptive:
+        console.print(adaptive_table(comparison))
+    for series in result.series:
+        console.print(distance_table(series))
+    for p in written:
+        console.print(Text(f"wrote {p}"), soft_wrap=True)
+
+
+def comparison_table(c: Comparison) -> Table:
+    near = f"r1–r3 (≤ {c.report.near_limit:g} m)"
+    table = Table(
+        title=f"{c.experiment.name}: ours beside the paper's ({c.report.runs} runs)",
+        caption="time found: mean ± sd steps over the runs that found the food",
+    )
+    table.add_column("algorithm")
+    table.add_column("food in")
+    table.add_column("success\nours", justify="right")
+    table.add_column("success\npaper", justify="right")
+    table.add_column("time found\nours", justify="right")
+    table.add_column("time found\npaper", justify="right")
+    for row in c.table:
+        ours, paper = row.ours, row.paper
+        table.add_row(
+            row.algorithm,
+            near if row.region == "near" else "whole world",
+            _pct(ours.success_rate) if ours else "—",
+            _pct(paper.success_rate) if paper else "—",
+            _pm(ours.time_found_mean, ours.time_found_sd) if ours else "—",
+            _pm(paper.time_found_mean, paper.time_found_sd) if paper else "—",
+        )
+    return table
+
+
+def boundaries_text(c: Comparison) -> Text:
+    b = c.boundaries
+    pct = f"{c.report.threshold:.0%}"
+    return Text(
+        f"regions found: r1 (every algorithm ≥ {pct}) up to {_metres(b.get('r1'))}; "
+        f"r2 (gradient ≥ {pct}) up to {_metres(b.get('r2'))}; "
+        f"r3 (sweeper ≥ {pct}) up to {_metres(b.get('r3'))}; r4 beyond"
+    )
+
+
+def adaptive_table(c: Comparison) -> Table:
+    table = Table(title="adaptive: phase in which the food was found (paper: gradient in r2, sweeper in r3, "
+                  "random walk in r4)")
+    for header, justify in (
+        ("distance (m)", "right"),
+        ("region", "left"),
+        ("expected", "left"),
+        ("found in phase", "left"),
+        ("mostly", "left"),
+        ("as expected", "center"),
+    ):
+        table.add_column(header, justify=justify)  # type: ignore[arg-type]
+    for row in c.adaptive:
+        counts = ", ".join(f"{k} {v}" for k, v in row.found_in_phase.items()) or "—"
+        match = "—" if row.matches is None else ("yes" if row.matches else "no")
+        table.add_row(f"{row.distance:g}", row.region, row.expected, counts, row.main or "—", match)
+    return table
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``sweep``, ``report`` and ``reproduce`` to ``app``."""
+    app.command("sweep")(sweep)
+    app.command("report")(report)
+    app.command("reproduce")(reproduce)
+

@@ -1,0 +1,257 @@
+"""The paper-style report of a results database: the overall table and the per-distance series.
+
+The paper (section 4) reports, per algorithm, the success rate and the mean ± sd of the time the
+food was first found, for food anywhere in regions r1–r3 and anywhere in the whole world; and in
+Fig. 5, per food distance, the success rate, the time found and the return rate. This module
+computes exactly those numbers from the rows of a results database:
+
+* an *algorithm* (a series) is a scenario name -- plus any grid values other than the food
+  distance that vary within that scenario's runs, so a sweep over ``swarm.robots: [10, 20]`` gives
+  one series per robot count;
+* "r1–r3" is every run with the food at most ``near_limit`` metres from the nest (3 m: the paper
+  says the sweeper's reach, r3, ends near 3 m); "whole" is every run;
+* the success rate is found / runs; time found and return rate are averaged over the runs that
+  found the food (a run that never found it has neither). Over a range of distances the runs are
+  pooled, which, with the same number of runs at every distance, is the paper's "average over all
+  placements";
+* every sd is the sample standard deviation (n - 1; 0 for a single value); the sd of the success
+  rate is that of the 0/1 outcomes (Fig. 5a's error bars);
+* ``reach`` is the largest distance whose success rate is at least ``threshold`` (50%): for the
+  gradient scenario that is the edge of r2, for the sweeper the edge of r3.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .store import ResultsStore, RunRow
+
+__all__ = [
+    "DISTANCE_KEY",
+    "NEAR_LIMIT",
+    "Report",
+    "Series",
+    "Stats",
+    "build_report",
+    "load_report",
+    "mean_sd",
+]
+
+NEAR_LIMIT = 3.0
+"""Food distances up to this (metres) make up regions r1–r3."""
+SUCCESS_THRESHOLD = 0.5
+"""A scenario "works" at a distance when at least this fraction of its runs find the food."""
+DISTANCE_KEY = "world.food.distance"
+
+
+def mean_sd(values: Sequence[float]) -> tuple[float | None, float | None]:
+    """Mean and sample standard deviation (n - 1); ``(None, None)`` for no values, sd 0 for one."""
+    if not values:
+        return None, None
+    mean = math.fsum(values) / len(values)
+    if len(values) < 2:
+        return mean, 0.0
+    var = math.fsum((v - mean) ** 2 for v in values) / (len(values) - 1)
+    return mean, math.sqrt(var)
+
+
+@dataclass(frozen=True)
+class Stats:
+    """Success, time found and return rate over a set of runs."""
+
+    runs: int
+    found: int
+    success_rate: float | None
+    success_sd: float | None
+    time_found_mean: float | None
+    time_found_sd: float | None
+    return_rate_mean: float | None
+    return_rate_sd: float | None
+    found_in_phase: dict[str, int] = field(default_factory=dict)
+
+    @classmethod
+    def of(cls, rows: Sequence[RunRow]) -> Stats:
+        found = [r for r in rows if r.found]
+        outcomes = [1.0 if r.found else 0.0 for r in rows]
+        rate, rate_sd = mean_sd(outcomes)
+        t_mean, t_sd = mean_sd([float(r.time_found) for r in found if r.time_found is not None])
+        rr_mean, rr_sd = mean_sd([float(r.return_rate) for r in found if r.return_rate is not None])
+        phases: dict[str, int] = {}
+        for r in found:
+            if r.found_in_phase is not None:
+                phases[r.found_in_phase] = phases.get(r.found_in_phase, 0) + 1
+        return cls(len(rows), len(found), rate, rate_sd, t_mean, t_sd, rr_mean, rr_sd, phases)
+
+    @property
+    def main_phase(self) -> str | None:
+        """The phase in which most runs found the food (ties: the first phase listed)."""
+        if not self.found_in_phase:
+            return None
+        return max(self.found_in_phase.items(), key=lambda kv: kv[1])[0]
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "runs": self.runs,
+            "found": self.found,
+            "success_rate": self.success_rate,
+            "success_sd": self.success_sd,
+            "time_found_mean": self.time_found_mean,
+            "time_found_sd": self.time_found_sd,
+            "return_rate_mean": self.return_rate_mean,
+            "return_rate_sd": self.return_rate_sd,
+            "found_in_phase": dict(self.found_in_phase),
+        }
+
+
+@dataclass(frozen=True)
+class Series:
+    """One algorithm: its overall numbers and one :class:`Stats` per food distance."""
+
+    label: str
+    scenario: str
+    grid: dict[str, Any]
+    near: Stats
+    whole: Stats
+    by_distance: tuple[tuple[float, Stats], ...]
+    reach: float | None
+
+    def at(self, distance: float) -> Stats | None:
+        for d, s in self.by_distance:
+            if math.isclose(d, distance, abs_tol=1e-9):
+                return s
+        return None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "scenario": self.scenario,
+            "grid": self.grid,
+            "near": self.near.to_json(),
+            "whole": self.whole.to_json(),
+            "reach": self.reach,
+            "by_distance": [{"distance": d, **s.to_json()} for d, s in self.by_distance],
+        }
+
+
+@dataclass(frozen=True)
+class Report:
+    """Every series of a results database and what the numbers were computed over."""
+
+    series: tuple[Series, ...]
+    runs: int
+    near_limit: float = NEAR_LIMIT
+    threshold: float = SUCCESS_THRESHOLD
+    sweeps: tuple[str, ...] = ()
+    versions: tuple[str, ...] = ()
+    source: str | None = None
+
+    def get(self, label: str) -> Series | None:
+        for s in self.series:
+            if s.label == label:
+                return s
+        return None
+
+    @property
+    def distances(self) -> tuple[float, ...]:
+        out = sorted({d for s in self.series for d, _ in s.by_distance})
+        return tuple(out)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "database": self.source,
+            "runs": self.runs,
+            "sweeps": list(self.sweeps),
+            "swarmbt_versions": list(self.versions),
+            "near_limit": self.near_limit,
+            "success_threshold": self.threshold,
+            "distances": list(self.distances),
+            "algorithms": {s.label: s.to_json() for s in self.series},
+        }
+
+
+def _label(scenario: str, extras: dict[str, Any]) -> str:
+    if not extras:
+        return scenario
+    inner = ", ".join(f"{k}={json.dumps(v) if not isinstance(v, str) else v}" for k, v in extras.items())
+    return f"{scenario} [{inner}]"
+
+
+def build_report(
+    rows: Iterable[RunRow],
+    *,
+    near_limit: float = NEAR_LIMIT,
+    threshold: float = SUCCESS_THRESHOLD,
+    source: str | None = None,
+) -> Report:
+    """The report of ``rows``: one series per scenario (and non-distance grid point), in first-seen order."""
+    all_rows = list(rows)
+    # Grid keys that take more than one value within a scenario split it into several series;
+    # a key with one value (a sweep that fixes swarm.robots, say) names nothing.
+    values: dict[str, dict[str, set[str]]] = {}
+    for r in all_rows:
+        per_key = values.setdefault(r.scenario, {})
+        for k, v in r.grid.items():
+            if k != DISTANCE_KEY:
+                per_key.setdefault(k, set()).add(json.dumps(v, sort_keys=True))
+    varying = {name: {k for k, vs in per_key.items() if len(vs) > 1} for name, per_key in values.items()}
+    groups: dict[tuple[str, str], list[RunRow]] = {}
+    extras_of: dict[tuple[str, str], dict[str, Any]] = {}
+    sweeps: list[str] = []
+    versions: set[str] = set()
+    for r in all_rows:
+        extras = {k: v for k, v in r.grid.items() if k in varying[r.scenario]}
+        key = (r.scenario, json.dumps(extras, sort_keys=True))
+        groups.setdefault(key, []).append(r)
+        extras_of.setdefault(key, extras)
+        if r.sweep not in sweeps:
+            sweeps.append(r.sweep)
+        versions.add(r.swarmbt_version)
+    series: list[Series] = []
+    for key, members in groups.items():
+        by_d: dict[float, list[RunRow]] = {}
+        for r in members:
+            by_d.setdefault(round(r.food_distance, 9), []).append(r)
+        per_distance = tuple((d, Stats.of(by_d[d])) for d in sorted(by_d))
+        reach = None
+        for d, s in per_distance:
+            if s.success_rate is not None and s.success_rate >= threshold:
+                reach = d
+        series.append(
+            Series(
+                label=_label(key[0], extras_of[key]),
+                scenario=key[0],
+                grid=extras_of[key],
+                near=Stats.of([r for r in members if r.food_distance <= near_limit + 1e-9]),
+                whole=Stats.of(members),
+                by_distance=per_distance,
+                reach=reach,
+            )
+        )
+    return Report(
+        series=tuple(series),
+        runs=len(all_rows),
+        near_limit=near_limit,
+        threshold=threshold,
+        sweeps=tuple(sweeps),
+        versions=tuple(sorted(versions)),
+        source=source,
+    )
+
+
+def load_report(
+    db: str | Path,
+    *,
+    near_limit: float = NEAR_LIMIT,
+    threshold: float = SUCCESS_THRESHOLD,
+    keys: set[tuple[str, int]] | None = None,
+) -> Report:
+    """The report of the database at ``db`` (only the runs whose (hash, seed) is in ``keys``, if given)."""
+    with ResultsStore.open(db) as store:
+        rows = store.iter_rows()
+        if keys is not None:
+            rows = (r for r in rows if (r.scenario_hash, r.seed) in keys)
+        return build_report(rows, near_limit=near_limit, threshold=threshold, source=str(db))

@@ -1,0 +1,240 @@
+"""Published evaluations, shipped as sweep files, and the paper's numbers to hold ours against.
+
+``swarmbt reproduce hoff2010`` runs ``scenarios/hoff2010-sweep.yaml`` (installed as
+``swarmbt.scenarios``, so it is found wherever swarmbt is installed) and compares:
+
+* the table of section 4: per algorithm, success rate and time food found (mean ± sd), for food
+  in r1–r3 and anywhere in the world;
+* the region boundaries, found from our own runs: r2 ends at the largest distance where the
+  gradient algorithm still succeeds in at least half its runs, r3 where the sweeper does (and r1
+  where every algorithm does);
+* which algorithm the adaptive swarm was running when it found the food, per distance, against
+  what the paper says it should choose: gradient in r1–r2, sweeper in r3, random walk in r4.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from swarmbt.errors import ScenarioError, SwarmBTError, did_you_mean
+
+from .report import Report, Stats
+from .sweepfile import Sweep, load_sweep
+
+__all__ = [
+    "EXPERIMENTS",
+    "Comparison",
+    "Experiment",
+    "PaperNumbers",
+    "compare",
+    "experiment",
+    "experiment_sweep",
+    "sweep_path",
+]
+
+
+@dataclass(frozen=True)
+class PaperNumbers:
+    """One cell pair of the paper's table: success rate (0–1) and time found, mean ± sd (steps)."""
+
+    success_rate: float
+    time_found_mean: float
+    time_found_sd: float
+
+    def to_json(self) -> dict[str, float]:
+        return {
+            "success_rate": self.success_rate,
+            "time_found_mean": self.time_found_mean,
+            "time_found_sd": self.time_found_sd,
+        }
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """A published evaluation: its sweep file (a resource of ``swarmbt.scenarios``) and its table."""
+
+    name: str
+    title: str
+    sweep_file: str
+    table: dict[str, dict[str, PaperNumbers]]
+    """algorithm -> {"near": r1–r3, "whole": whole world}."""
+    gradient: str = "gradient"
+    sweeper: str = "sweeper"
+    adaptive: str = "adaptive"
+
+
+HOFF2010 = Experiment(
+    name="hoff2010",
+    title="Hoff, Wood & Nagpal, Distributed Colony-Level Algorithm Switching for Robot Swarm Foraging "
+    "(DARS 2010), section 4",
+    sweep_file="hoff2010-sweep.yaml",
+    table={
+        "gradient": {"near": PaperNumbers(0.31, 69, 34), "whole": PaperNumbers(0.20, 69, 34)},
+        "sweeper": {"near": PaperNumbers(0.82, 6500, 3900), "whole": PaperNumbers(0.32, 7300, 3500)},
+        "adaptive": {"near": PaperNumbers(0.86, 5500, 3700), "whole": PaperNumbers(0.46, 9200, 6000)},
+    },
+)
+
+EXPERIMENTS: dict[str, Experiment] = {HOFF2010.name: HOFF2010}
+
+
+def experiment(name: str) -> Experiment:
+    """The experiment called ``name``; a :class:`ScenarioError` with a did-you-mean otherwise."""
+    try:
+        return EXPERIMENTS[name]
+    except KeyError:
+        raise ScenarioError(
+            f"no experiment '{name}'; known: {', '.join(sorted(EXPERIMENTS))}",
+            hint=did_you_mean(name, EXPERIMENTS),
+        ) from None
+
+
+def sweep_path(exp: Experiment) -> Path:
+    """The installed sweep file of ``exp`` (its scenario files lie beside it)."""
+    resource = resources.files("swarmbt.scenarios").joinpath(exp.sweep_file)
+    if not isinstance(resource, Path):
+        raise SwarmBTError(
+            f"swarmbt.scenarios is not installed as plain files ({resource!r}); reinstall swarmbt "
+            "from a wheel or a source tree"
+        )
+    if not resource.is_file():
+        raise SwarmBTError(f"the sweep file of experiment '{exp.name}' is missing: {resource}")
+    return resource
+
+
+def experiment_sweep(exp: Experiment, *, runs: int | None = None) -> Sweep:
+    """The loaded sweep of ``exp`` with ``runs`` seeds per point (default: the file's count)."""
+    return load_sweep(sweep_path(exp), seed_count=runs)
+
+
+# -- the comparison -----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TableRow:
+    """Our numbers and the paper's for one algorithm over one range ("near": r1–r3, "whole")."""
+
+    algorithm: str
+    region: str
+    ours: Stats | None
+    paper: PaperNumbers | None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "algorithm": self.algorithm,
+            "region": self.region,
+            "ours": self.ours.to_json() if self.ours is not None else None,
+            "paper": self.paper.to_json() if self.paper is not None else None,
+        }
+
+
+@dataclass(frozen=True)
+class PhaseRow:
+    """Where the adaptive swarm found the food at one distance, and where the paper expects it."""
+
+    distance: float
+    region: str
+    expected: str
+    found_in_phase: dict[str, int]
+    runs: int
+    main: str | None
+
+    @property
+    def matches(self) -> bool | None:
+        return None if self.main is None else self.main == self.expected
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "distance": self.distance,
+            "region": self.region,
+            "expected_phase": self.expected,
+            "found_in_phase": self.found_in_phase,
+            "runs": self.runs,
+            "main_phase": self.main,
+            "matches": self.matches,
+        }
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Our report of an experiment beside the paper's numbers."""
+
+    experiment: Experiment
+    report: Report
+    table: tuple[TableRow, ...]
+    boundaries: dict[str, float | None]
+    adaptive: tuple[PhaseRow, ...]
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "experiment": self.experiment.name,
+            "title": self.experiment.title,
+            "table": [r.to_json() for r in self.table],
+            "boundaries": self.boundaries,
+            "adaptive_phases": [r.to_json() for r in self.adaptive],
+            "report": self.report.to_json(),
+        }
+
+
+def _all_succeed(report: Report, d: float) -> bool:
+    stats = [s.at(d) for s in report.series]
+    return bool(stats) and all(
+        st is not None and st.success_rate is not None and st.success_rate >= report.threshold for st in stats
+    )
+
+
+def region_of(distance: float, boundaries: dict[str, float | None]) -> str:
+    """``r1``…``r4`` for a food distance, given the boundaries found (a missing one is an empty region)."""
+    for name in ("r1", "r2", "r3"):
+        edge = boundaries.get(name)
+        if edge is not None and distance <= edge + 1e-9:
+            return name
+    return "r4"
+
+
+EXPECTED_PHASE = {"r1": "gradient", "r2": "gradient", "r3": "sweeper", "r4": "random_walk"}
+"""The phase the paper says the adaptive swarm runs in each region (section 4)."""
+
+
+def compare(exp: Experiment, report: Report) -> Comparison:
+    """Set ``report`` (of ``exp``'s sweep) beside the paper's table; find the region boundaries."""
+    rows: list[TableRow] = []
+    labels = [s.label for s in report.series]
+    order = [a for a in exp.table if a in labels] + [a for a in labels if a not in exp.table]
+    for algorithm in order:
+        series = report.get(algorithm)
+        paper = exp.table.get(algorithm, {})
+        for region in ("near", "whole"):
+            ours = None if series is None else (series.near if region == "near" else series.whole)
+            rows.append(TableRow(algorithm, region, ours, paper.get(region)))
+    gradient, sweeper = report.get(exp.gradient), report.get(exp.sweeper)
+    r1 = None
+    for d in report.distances:
+        if _all_succeed(report, d):
+            r1 = d
+        else:
+            break
+    boundaries: dict[str, float | None] = {
+        "r1": r1,
+        "r2": gradient.reach if gradient is not None else None,
+        "r3": sweeper.reach if sweeper is not None else None,
+    }
+    phases: list[PhaseRow] = []
+    adaptive = report.get(exp.adaptive)
+    if adaptive is not None:
+        for d, st in adaptive.by_distance:
+            region = region_of(d, boundaries)
+            phases.append(
+                PhaseRow(
+                    distance=d,
+                    region=region,
+                    expected=EXPECTED_PHASE[region],
+                    found_in_phase=dict(st.found_in_phase),
+                    runs=st.runs,
+                    main=st.main_phase,
+                )
+            )
+    return Comparison(exp, report, tuple(rows), boundaries, tuple(phases))

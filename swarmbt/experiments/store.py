@@ -1,0 +1,402 @@
+"""The results database: one SQLite file, one row per run, safe to kill at any moment.
+
+Why SQLite: it is in the standard library, one file is easy to copy and archive, and its commits are
+atomic -- a transaction is either entirely in the file or not at all, whatever kills the process.
+The file is opened in WAL mode (readers such as ``swarmbt report`` never block the writer) with
+``synchronous=FULL``, so a committed batch survives even a power cut.
+
+Only the process that owns the sweep writes (the sweep's parent, or the Dask client); workers just
+return results. Each finished work unit is inserted in one transaction, so a kill loses at most the
+units still running, never a committed run, and never leaves half a row. ``UNIQUE(scenario_hash,
+seed)`` makes a run impossible to record twice: inserts are ``INSERT OR IGNORE``, and a rerun of the
+same sweep asks :meth:`ResultsStore.done_keys` which runs exist and skips them.
+
+The layout (``schema_version`` 1; see docs/experiments.md)::
+
+    runs(id, sweep, scenario, scenario_file, scenario_hash, grid, food_distance, seed, steps,
+         found, time_found, returned, return_rate, found_in_phase, phases, state_digest,
+         steps_run, swarmbt_version, created)
+    meta(key, value)
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import sqlite3
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import asdict, dataclass, fields
+from datetime import UTC, datetime
+from pathlib import Path
+from types import TracebackType
+from typing import Any, Self
+
+from swarmbt.errors import MissingExtraError, ResultsError
+from swarmbt.results import RunResult
+
+__all__ = ["SCHEMA_VERSION", "ResultsStore", "RunRow", "row_from_result"]
+
+SCHEMA_VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (
+    key   TEXT PRIMARY KEY,
+    value TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS runs (
+    id              INTEGER PRIMARY KEY,
+    sweep           TEXT    NOT NULL,
+    scenario        TEXT    NOT NULL,
+    scenario_file   TEXT    NOT NULL,
+    scenario_hash   TEXT    NOT NULL,
+    grid            TEXT    NOT NULL,
+    food_distance   REAL    NOT NULL,
+    seed            INTEGER NOT NULL,
+    steps           INTEGER NOT NULL,
+    found           INTEGER NOT NULL CHECK (found IN (0, 1)),
+    time_found      INTEGER,
+    returned        INTEGER NOT NULL,
+    return_rate     REAL,
+    found_in_phase  TEXT,
+    phases          TEXT    NOT NULL,
+    state_digest    TEXT    NOT NULL,
+    steps_run       INTEGER NOT NULL,
+    swarmbt_version TEXT    NOT NULL,
+    created         TEXT    NOT NULL,
+    UNIQUE (scenario_hash, seed)
+);
+CREATE INDEX IF NOT EXISTS runs_by_scenario ON runs (scenario, food_distance);
+"""
+
+COLUMNS: tuple[str, ...] = (
+    "sweep",
+    "scenario",
+    "scenario_file",
+    "scenario_hash",
+    "grid",
+    "food_distance",
+    "seed",
+    "steps",
+    "found",
+    "time_found",
+    "returned",
+    "return_rate",
+    "found_in_phase",
+    "phases",
+    "state_digest",
+    "steps_run",
+    "swarmbt_version",
+    "created",
+)
+
+
+@dataclass(frozen=True)
+class RunRow:
+    """One row of ``runs``: which run (sweep, scenario, hash, grid point, seed) and its metrics.
+
+    ``grid`` holds the cell's grid values by dotted key; ``food_distance`` is the scenario's
+    ``world.food.distance`` after the grid (whether or not the grid varies it); ``steps`` is the
+    step cap, ``steps_run`` the steps the world actually ran.
+    """
+
+    sweep: str
+    scenario: str
+    scenario_file: str
+    scenario_hash: str
+    grid: dict[str, Any]
+    food_distance: float
+    seed: int
+    steps: int
+    found: bool
+    time_found: int | None
+    returned: int
+    return_rate: float | None
+    found_in_phase: str | None
+    phases: dict[str, Any]
+    state_digest: str
+    steps_run: int
+    swarmbt_version: str
+    created: str
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+    def to_sql(self) -> tuple[Any, ...]:
+        values = []
+        for name in COLUMNS:
+            v = getattr(self, name)
+            if name in ("grid", "phases"):
+                v = json.dumps(v, sort_keys=True, separators=(",", ":"), allow_nan=False)
+            elif name == "found":
+                v = int(bool(v))
+            values.append(v)
+        return tuple(values)
+
+    @classmethod
+    def from_sql(cls, row: sqlite3.Row) -> RunRow:
+        data = {name: row[name] for name in COLUMNS}
+        data["grid"] = json.loads(data["grid"])
+        data["phases"] = json.loads(data["phases"])
+        data["found"] = bool(data["found"])
+        return cls(**data)
+
+
+assert tuple(f.name for f in fields(RunRow)) == COLUMNS
+
+
+def now() -> str:
+    """The current UTC time, ISO 8601 with seconds (the ``created`` column)."""
+    return datetime.now(UTC).isoformat(timespec="seconds")
+
+
+def row_from_result(
+    result: RunResult,
+    *,
+    sweep: str,
+    scenario: str,
+    scenario_file: str,
+    scenario_hash: str,
+    grid: dict[str, Any],
+    food_distance: float,
+    steps: int,
+    version: str,
+    created: str | None = None,
+) -> RunRow:
+    """The database row of one :class:`RunResult`."""
+    return RunRow(
+        sweep=sweep,
+        scenario=scenario,
+        scenario_file=scenario_file,
+        scenario_hash=scenario_hash,
+        grid=dict(grid),
+        food_distance=float(food_distance),
+        seed=result.seed,
+        steps=steps,
+        found=result.found,
+        time_found=result.time_found,
+        returned=result.returned,
+        return_rate=result.return_rate,
+        found_in_phase=result.found_in_phase,
+        phases=result.phases,
+        state_digest=result.state_digest,
+        steps_run=result.steps_run,
+        swarmbt_version=version,
+        created=created if created is not None else now(),
+    )
+
+
+class ResultsStore:
+    """A results database file. Open it with :meth:`open` (or :meth:`create`), use it as a context.
+
+    Not shared between threads or processes: each process opens its own; SQLite serialises writers
+    (a second sweep writing the same file waits up to ``timeout`` seconds for each commit).
+    """
+
+    def __init__(self, conn: sqlite3.Connection, path: Path) -> None:
+        self.conn = conn
+        self.path = path
+
+    # -- opening ------------------------------------------------------------------------------------
+
+    @classmethod
+    def open(cls, path: str | Path, *, create: bool = False, timeout: float = 30.0) -> ResultsStore:
+        """Open the database at ``path``; with ``create``, make it (and its folder) if missing.
+
+        Raises :class:`ResultsError` for a missing file (without ``create``), a file that is not a
+        SQLite database, or a database of another layout or schema version.
+        """
+        p = Path(path)
+        if p.is_dir():
+            raise ResultsError(f"{p}: is a directory, not a results database")
+        if not p.exists():
+            if not create:
+                raise ResultsError(f"{p}: no such results database")
+            try:
+                p.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise ResultsError(f"{p}: cannot create its folder: {exc.strerror or exc}") from None
+        try:
+            conn = sqlite3.connect(p, timeout=timeout, isolation_level=None)
+        except sqlite3.Error as exc:
+            raise ResultsError(f"{p}: cannot open: {exc}") from None
+        conn.row_factory = sqlite3.Row
+        store = cls(conn, p)
+        try:
+            store._prepare(create=create)
+        except sqlite3.DatabaseError as exc:
+            conn.close()
+            raise ResultsError(f"{p}: not a swarmbt results database ({exc})") from None
+        except ResultsError:
+            conn.close()
+            raise
+        return store
+
+    def _prepare(self, *, create: bool) -> None:
+        c = self.conn
+        tables = {r[0] for r in c.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+        if "runs" in tables or "meta" in tables:
+            version = None
+            if "meta" in tables:
+                got = c.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+                version = got[0] if got else None
+            if version != str(SCHEMA_VERSION) or "runs" not in tables:
+                raise ResultsError(
+                    f"{self.path}: results database of schema version {version or 'unknown'}; this "
+                    f"swarmbt reads version {SCHEMA_VERSION}"
+                )
+        elif tables:
+            raise ResultsError(f"{self.path}: an SQLite database, but not a swarmbt results database")
+        elif not create:
+            raise ResultsError(f"{self.path}: an empty database, not a swarmbt results database")
+        if create:
+            c.execute("PRAGMA journal_mode = WAL")
+        c.execute("PRAGMA synchronous = FULL")
+        if not tables:
+            from swarmbt import __version__
+
+            # One script, one transaction: another process never sees tables without the meta rows.
+            c.executescript(
+                "BEGIN IMMEDIATE;"
+                + _SCHEMA
+                + f"INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', '{SCHEMA_VERSION}');"
+                f"INSERT OR IGNORE INTO meta (key, value) VALUES ('created', '{now()}');"
+                f"INSERT OR IGNORE INTO meta (key, value) VALUES ('created_by', 'swarmbt {__version__}');"
+                "COMMIT;"
+            )
+
+    def close(self) -> None:
+        self.conn.close()
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        self.close()
+
+    # -- writing ------------------------------------------------------------------------------------
+
+    def insert(self, rows: Sequence[RunRow]) -> int:
+        """Insert ``rows`` in one transaction; rows whose (hash, seed) exist are skipped.
+
+        Returns how many rows were new. Either every row is committed or, if anything fails or
+        the process is interrupted, none is.
+        """
+        if not rows:
+            return 0
+        c = self.conn
+        placeholders = ", ".join("?" for _ in COLUMNS)
+        sql = f"INSERT OR IGNORE INTO runs ({', '.join(COLUMNS)}) VALUES ({placeholders})"
+        before = c.total_changes
+        c.execute("BEGIN IMMEDIATE")
+        try:
+            c.executemany(sql, [r.to_sql() for r in rows])
+        except BaseException:
+            c.execute("ROLLBACK")
+            raise
+        c.execute("COMMIT")
+        return c.total_changes - before
+
+    # -- reading ------------------------------------------------------------------------------------
+
+    def done_keys(self, hashes: Iterable[str] | None = None) -> set[tuple[str, int]]:
+        """The (scenario hash, seed) pairs already recorded (of ``hashes`` only, if given)."""
+        return set(self.found_by_key(hashes))
+
+    def found_by_key(self, hashes: Iterable[str] | None = None) -> dict[tuple[str, int], bool]:
+        """``found`` of every recorded run by (scenario hash, seed) (of ``hashes`` only, if given)."""
+        if hashes is None:
+            cur = self.conn.execute("SELECT scenario_hash, seed, found FROM runs")
+            return {(r[0], r[1]): bool(r[2]) for r in cur}
+        wanted = sorted(set(hashes))
+        out: dict[tuple[str, int], bool] = {}
+        for start in range(0, len(wanted), 500):
+            part = wanted[start : start + 500]
+            cur = self.conn.execute(
+                "SELECT scenario_hash, seed, found FROM runs "
+                f"WHERE scenario_hash IN ({', '.join('?' * len(part))})",
+                part,
+            )
+            out.update(((r[0], r[1]), bool(r[2])) for r in cur)
+        return out
+
+    def count(self) -> int:
+        return int(self.conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0])
+
+    def rows(self) -> list[RunRow]:
+        """Every run, in insertion order."""
+        return list(self.iter_rows())
+
+    def iter_rows(self) -> Iterator[RunRow]:
+        for r in self.conn.execute(f"SELECT {', '.join(COLUMNS)} FROM runs ORDER BY id"):
+            yield RunRow.from_sql(r)
+
+    def versions(self) -> list[str]:
+        """The swarmbt versions that produced the recorded runs."""
+        return [r[0] for r in self.conn.execute("SELECT DISTINCT swarmbt_version FROM runs ORDER BY 1")]
+
+    def meta(self) -> dict[str, str]:
+        return {r[0]: r[1] for r in self.conn.execute("SELECT key, value FROM meta")}
+
+    # -- export -------------------------------------------------------------------------------------
+
+    def export_csv(self, path: str | Path) -> int:
+        """Write every run to a CSV file (the table's columns; grid and phases as JSON text).
+
+        Returns the number of rows written.
+        """
+        p = Path(path)
+        n = 0
+        try:
+            with p.open("w", newline="", encoding="utf-8") as fh:
+                writer = csv.writer(fh)
+                writer.writerow(COLUMNS)
+                for r in self.conn.execute(f"SELECT {', '.join(COLUMNS)} FROM runs ORDER BY id"):
+                    writer.writerow(["" if v is None else v for v in tuple(r)])
+                    n += 1
+        except OSError as exc:
+            raise ResultsError(f"{p}: cannot write: {exc.strerror or exc}") from None
+        return n
+
+    def export_parquet(self, path: str | Path) -> int:
+        """Write every run to a Parquet file (needs pyarrow: ``pip install swarmbt[parquet]``)."""
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise MissingExtraError(
+                "Parquet export needs pyarrow: pip install 'swarmbt[parquet]'"
+            ) from None
+        types = {
+            "sweep": pa.string(),
+            "scenario": pa.string(),
+            "scenario_file": pa.string(),
+            "scenario_hash": pa.string(),
+            "grid": pa.string(),
+            "food_distance": pa.float64(),
+            "seed": pa.int64(),
+            "steps": pa.int64(),
+            "found": pa.bool_(),
+            "time_found": pa.int64(),
+            "returned": pa.int64(),
+            "return_rate": pa.float64(),
+            "found_in_phase": pa.string(),
+            "phases": pa.string(),
+            "state_digest": pa.string(),
+            "steps_run": pa.int64(),
+            "swarmbt_version": pa.string(),
+            "created": pa.string(),
+        }
+        columns: dict[str, list[Any]] = {name: [] for name in COLUMNS}
+        for r in self.conn.execute(f"SELECT {', '.join(COLUMNS)} FROM runs ORDER BY id"):
+            for name in COLUMNS:
+                v = r[name]
+                columns[name].append(bool(v) if name == "found" else v)
+        schema = pa.schema([(name, types[name]) for name in COLUMNS])
+        table = pa.Table.from_pydict(columns, schema=schema)
+        try:
+            pq.write_table(table, str(path))
+        except OSError as exc:
+            raise ResultsError(f"{path}: cannot write: {exc}") from None
+        return table.num_rows

@@ -1,0 +1,406 @@
+"""Sweep files: scenarios × a grid of dotted scenario keys × seeds (DESIGN.md §8).
+
+A sweep file names scenario files (paths relative to the sweep file), the seeds every grid point
+runs, an optional step cap and a grid::
+
+    name: hoff2010
+    scenarios: [gradient.yaml, sweeper.yaml, adaptive.yaml]
+    seeds: 100                  # or {start: 0, count: 100}
+    steps: 40000                # optional: replaces each scenario's own `steps`
+    grid:
+      world.food.distance: [1.0, 1.25, 1.5]
+
+Loading it does all the checking up front, before anything runs: the file's own format (pydantic,
+``extra="forbid"``, located through :func:`~swarmbt.scenario.explain.explain_validation_error`),
+then every (scenario, grid point) *cell* is built exactly as ``swarmbt run --set`` would build it.
+A grid value is recorded in the scenario's position map as coming from its line in the sweep file,
+so a bad value (``world.food.distance: [9]`` in a 5 m arena) is reported at that line; a problem
+inside the scenario itself is reported in the scenario file, with the grid point named.
+
+Each cell's ``content_hash`` is the hash of the scenario *after* the grid values and the sweep's
+``steps`` are applied: it identifies exactly what ran, so it is the key of the results database.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import itertools
+import json
+import math
+import warnings
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from swarmbt.errors import KeyPath, Location, ScenarioError, ScenarioWarning
+from swarmbt.scenario.explain import ScenarioErrors, combine, explain_validation_error
+from swarmbt.scenario.loader import LoadedScenario, build_scenario, load_document, locate
+from swarmbt.scenario.model import Scenario
+from swarmbt.scenario.overrides import set_value
+from swarmbt.scenario.yamlsafe import PositionMap, load_yaml_file, read_text
+
+__all__ = ["Cell", "SeedRange", "Sweep", "SweepFile", "load_sweep", "sweep_from_document"]
+
+MAX_CELLS = 100_000
+"""Largest number of (scenario, grid point) cells a sweep may expand to."""
+MAX_SEEDS = 1_000_000
+"""Largest seed count of one sweep."""
+
+_CONFIG = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
+_NAME = r"^[A-Za-z_][A-Za-z0-9_\-]*$"
+_GRID_KEY = r"^[A-Za-z_][A-Za-z0-9_\-]*(\.[A-Za-z0-9_\-]+)*$"
+FORBIDDEN_GRID_KEYS = ("extends",)
+"""Top-level scenario keys a grid may not vary (``extends`` is resolved before the grid applies)."""
+
+
+class SeedRange(BaseModel):
+    """Seeds ``start … start + count - 1``."""
+
+    model_config = _CONFIG
+
+    start: Annotated[int, Field(ge=0, description="first seed")] = 0
+    count: Annotated[int, Field(ge=1, le=MAX_SEEDS, description="number of seeds")]
+
+
+class SweepFile(BaseModel):
+    """The sweep file format (contract keys: name, scenarios, seeds, steps, grid)."""
+
+    model_config = _CONFIG
+
+    name: Annotated[
+        str, Field(min_length=1, max_length=200, pattern=_NAME, description="names the results database")
+    ]
+    description: str | None = None
+    scenarios: Annotated[
+        list[Annotated[str, Field(min_length=1)]],
+        Field(min_length=1, description="scenario files, relative to the sweep file"),
+    ]
+    seeds: Annotated[int, Field(ge=1, le=MAX_SEEDS)] | SeedRange = Field(
+        description="a seed count (seeds 0 … count-1), or {start, count}"
+    )
+    steps: Annotated[int, Field(ge=1, le=100_000_000)] | None = Field(
+        default=None, description="step cap for every scenario (default: each scenario's own)"
+    )
+    grid: dict[
+        Annotated[str, Field(pattern=_GRID_KEY)], Annotated[list[Any], Field(min_length=1, max_length=10_000)]
+    ] = Field(default_factory=dict, description="dotted scenario key -> the values it takes")
+
+    @property
+    def seed_range(self) -> range:
+        if isinstance(self.seeds, int):
+            return range(self.seeds)
+        return range(self.seeds.start, self.seeds.start + self.seeds.count)
+
+
+def _check_grid(spec: SweepFile, positions: PositionMap) -> None:
+    """Grid keys the grid may vary; values finite and each listed once (else two cells are one)."""
+    for key, values in spec.grid.items():
+        top = key.split(".")[0]
+        if top in FORBIDDEN_GRID_KEYS:
+            raise locate(
+                ScenarioError(f"'{top}' cannot be varied by a grid: it is resolved before the grid applies",
+                              ("grid", key)),
+                positions,
+            )
+        if spec.steps is not None and top == "steps":
+            raise locate(
+                ScenarioError("'steps' is set by the sweep's own 'steps' key; vary it in the grid or set it "
+                              "there, not both", ("grid", key)),
+                positions,
+            )
+        seen: dict[str, int] = {}
+        for i, value in enumerate(values):
+            if not _finite(value):
+                raise locate(ScenarioError(f"values must be finite numbers, got {value!r}", ("grid", key, i)),
+                             positions)
+            canon = _canonical(value)
+            if canon in seen:
+                raise locate(
+                    ScenarioError(
+                        f"the value {_show(value)} is listed twice (also at [{seen[canon]}]): "
+                        "each grid value runs once",
+                        ("grid", key, i),
+                    ),
+                    positions,
+                )
+            seen[canon] = i
+
+
+def _finite(value: Any) -> bool:
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, list):
+        return all(_finite(v) for v in value)
+    if isinstance(value, dict):
+        return all(_finite(v) for v in value.values())
+    return True
+
+
+def _numeric(value: Any) -> Any:
+    """``2`` and ``2.0`` compare equal (as in Python), so they count as the same grid value."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, list):
+        return [_numeric(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _numeric(v) for k, v in value.items()}
+    return value
+
+
+def _canonical(value: Any) -> str:
+    return json.dumps(_numeric(value), sort_keys=True, separators=(",", ":"))
+
+
+def _show(value: Any) -> str:
+    return json.dumps(value, sort_keys=True) if not isinstance(value, str) else value
+
+
+# -- the loaded sweep ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One scenario at one grid point: what a batch of worlds (one per seed) runs.
+
+    ``scenario_file`` is the path as written in the sweep file; ``grid`` maps each dotted grid key
+    to this cell's value; ``loaded`` is the scenario with the grid values (and the sweep's
+    ``steps``) applied -- validated and checked.
+    """
+
+    index: int
+    scenario_file: str
+    grid: Mapping[str, Any]
+    loaded: LoadedScenario
+
+    @property
+    def scenario(self) -> str:
+        """The scenario's ``name`` (the algorithm, in the report)."""
+        return self.loaded.model.name
+
+    @property
+    def content_hash(self) -> str:
+        return self.loaded.content_hash
+
+    @property
+    def food_distance(self) -> float:
+        return float(self.loaded.model.world.food.distance)
+
+    @property
+    def steps(self) -> int:
+        """The step cap the cell's worlds run to."""
+        return int(self.loaded.model.steps)
+
+    def describe(self) -> str:
+        """``gradient.yaml at world.food.distance=1.5`` for messages."""
+        if not self.grid:
+            return self.scenario_file
+        point = ", ".join(f"{k}={_show(v)}" for k, v in self.grid.items())
+        return f"{self.scenario_file} at {point}"
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A loaded sweep file: every cell built and checked, and the seeds each cell runs."""
+
+    name: str
+    path: Path | None
+    spec: SweepFile
+    seeds: tuple[int, ...]
+    cells: tuple[Cell, ...]
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def runs(self) -> int:
+        """Worlds in the whole sweep: cells × seeds."""
+        return len(self.cells) * len(self.seeds)
+
+    @property
+    def scenarios(self) -> tuple[str, ...]:
+        """Scenario names in the order of the sweep file."""
+        out: list[str] = []
+        for cell in self.cells:
+            if cell.scenario not in out:
+                out.append(cell.scenario)
+        return tuple(out)
+
+    def keys(self) -> set[tuple[str, int]]:
+        """Every (content hash, seed) the sweep produces: the rows of a finished sweep."""
+        return {(c.content_hash, s) for c in self.cells for s in self.seeds}
+
+
+def load_sweep(path: str | Path, *, seed_count: int | None = None) -> Sweep:
+    """Load and check the sweep file at ``path`` and every cell it expands to.
+
+    ``seed_count`` replaces the file's seed count (keeping its ``start``): ``reproduce --runs N``.
+    Raises :class:`ScenarioError` with the file, line and column of the first problem found.
+    """
+    data, positions = load_yaml_file(path)
+    return sweep_from_document(data, positions, path=Path(path), seed_count=seed_count)
+
+
+def sweep_from_document(
+    data: dict[str, Any], positions: PositionMap, *, path: Path | None, seed_count: int | None = None
+) -> Sweep:
+    """Validate a parsed sweep document and build its cells (``load_sweep`` after reading)."""
+    try:
+        spec = SweepFile.model_validate(data)
+    except ValidationError as exc:
+        raise explain_validation_error(exc, data, positions, SweepFile) from None
+    _check_grid(spec, positions)
+    seeds = spec.seed_range
+    if seed_count is not None:
+        if seed_count < 1:
+            raise ScenarioError(f"the seed count must be at least 1, got {seed_count}")
+        seeds = range(seeds.start, seeds.start + seed_count)
+    base_dir = path.parent if path is not None else Path.cwd()
+    cells_per_scenario = math.prod(len(v) for v in spec.grid.values())
+    if cells_per_scenario * len(spec.scenarios) > MAX_CELLS:
+        raise locate(
+            ScenarioError(
+                f"the grid expands to {cells_per_scenario * len(spec.scenarios)} cells; at most "
+                f"{MAX_CELLS} are allowed",
+                ("grid",),
+            ),
+            positions,
+        )
+    cells: list[Cell] = []
+    found_warnings: list[str] = []
+    names: dict[str, int] = {}
+    hashes: dict[str, Cell] = {}
+    for i, scenario_file in enumerate(spec.scenarios):
+        where = positions.find(("scenarios", i)) or Location(str(path) if path else None)
+        scenario_path = _resolve(base_dir, scenario_file)
+        if scenario_path.resolve() in {_resolve(base_dir, f).resolve() for f in spec.scenarios[:i]}:
+            raise ScenarioError(f"scenario file '{scenario_file}' is listed twice", ("scenarios", i), where)
+        if not scenario_path.is_file():
+            try:
+                read_text(scenario_path)
+            except ScenarioError as exc:
+                problem, hint = exc.message, exc.hint
+            else:  # pragma: no cover - is_file() was false but the file reads: a race
+                problem, hint = "cannot be read", None
+            shown = f"'{scenario_file}'"
+            if str(scenario_path) != scenario_file:
+                shown += f" ({scenario_path})"
+            raise ScenarioError(f"scenario file {shown}: {problem}", ("scenarios", i), where, hint)
+        document, doc_positions = load_document(scenario_path)
+        if spec.steps is not None:
+            set_value(document, doc_positions, ["steps"], spec.steps, source="sweep steps")
+            doc_positions.set_all(("steps",), positions.find(("steps",)) or where)
+        for point in itertools.product(*spec.grid.values()):
+            grid = dict(zip(spec.grid.keys(), point, strict=True))
+            cell = _build_cell(len(cells), scenario_file, scenario_path, document, doc_positions, grid, spec,
+                               positions)
+            name = cell.scenario
+            if name in names and names[name] != i:
+                raise ScenarioError(
+                    f"scenario '{name}' ({scenario_file}) has the same name as "
+                    f"'{spec.scenarios[names[name]]}': results are grouped by scenario name, so "
+                    "give each scenario of a sweep its own name",
+                    ("scenarios", i),
+                    where,
+                )
+            names[name] = i
+            if cell.content_hash in hashes:
+                raise ScenarioError(
+                    f"{cell.describe()} and {hashes[cell.content_hash].describe()} are the same scenario "
+                    "(equal content hash): remove one of the grid values",
+                    ("grid",),
+                    positions.find(("grid",)) or where,
+                )
+            hashes[cell.content_hash] = cell
+            for w in cell.loaded.warnings:
+                text = f"{scenario_file}: {w}"
+                if text not in found_warnings:
+                    found_warnings.append(text)
+            cells.append(cell)
+    return Sweep(
+        name=spec.name,
+        path=path,
+        spec=spec,
+        seeds=tuple(seeds),
+        cells=tuple(cells),
+        warnings=tuple(found_warnings),
+    )
+
+
+def _resolve(base_dir: Path, name: str) -> Path:
+    p = Path(name)
+    return p if p.is_absolute() else base_dir / p
+
+
+def _build_cell(
+    index: int,
+    scenario_file: str,
+    scenario_path: Path,
+    document: dict[str, Any],
+    doc_positions: PositionMap,
+    grid: dict[str, Any],
+    spec: SweepFile,
+    sweep_positions: PositionMap,
+) -> Cell:
+    data = copy.deepcopy(document)
+    pos = doc_positions.copy()
+    top_level = [f.alias or n for n, f in Scenario.model_fields.items()]
+    grid_locations: dict[KeyPath, Location] = {}
+    for key, value in grid.items():
+        value_index = _index_of(spec.grid[key], value)
+        key_loc = sweep_positions.find(("grid", key), key=True) or Location()
+        value_loc = sweep_positions.find(("grid", key, value_index)) or key_loc
+        try:
+            key_path = set_value(data, pos, key.split("."), copy.deepcopy(value), source=f"grid {key}",
+                                 top_level=top_level)
+        except ScenarioError as exc:
+            raise ScenarioError(
+                f"grid key '{key}' cannot be applied to {scenario_file}: {exc.message}",
+                ("grid", key),
+                key_loc,
+                exc.hint,
+            ) from None
+        pos.set_all(key_path, value_loc)
+        grid_locations[key_path] = value_loc
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ScenarioWarning)
+            loaded = build_scenario(data, pos, path=scenario_path)
+    except ScenarioError as exc:
+        raise _in_cell(exc, scenario_file, grid, grid_locations) from None
+    return Cell(index=index, scenario_file=scenario_file, grid=grid, loaded=loaded)
+
+
+def _index_of(values: list[Any], value: Any) -> int:
+    for i, v in enumerate(values):
+        if v is value:
+            return i
+    return values.index(value)
+
+
+def _in_cell(
+    exc: ScenarioError, scenario_file: str, grid: dict[str, Any], grid_locations: dict[KeyPath, Location]
+) -> ScenarioError:
+    """``exc`` with the grid point named, so an error inside a scenario says which cell it is.
+
+    An error about a mapping that holds a grid key (``world`` rejecting a food distance the grid
+    set) points at the grid value in the sweep file, since that is what has to change.
+    """
+    if not grid:
+        return exc
+    point = ", ".join(f"{k}={_show(v)}" for k, v in grid.items())
+    suffix = f" [{scenario_file} at grid point {point}]"
+
+    def one(e: ScenarioError) -> ScenarioError:
+        location = e.location
+        path = tuple(e.path)
+        for key_path, loc in grid_locations.items():
+            if path and key_path[: len(path)] == path:
+                location = loc
+                break
+        return dataclasses.replace(e, message=e.message + suffix, location=location)
+
+    if isinstance(exc, ScenarioErrors):
+        return combine([one(e) for e in exc.errors])
+    return one(exc)

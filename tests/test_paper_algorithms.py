@@ -1,0 +1,163 @@
+"""The paper's algorithms as shipped: individual switches, colony switches and each scenario's
+behaviour at one near and one far food distance (section 3 and 4 of Hoff, Wood & Nagpal 2010).
+
+Small and fast: few seeds, short caps. The calibration table in docs/calibration.md is the place
+for statistics; these tests check the mechanisms.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from swarmbt.bt.context import TickContext
+from swarmbt.scenario.loader import load_scenario
+from swarmbt.sim import Simulation, run_seeds
+from tests.shipped import SCENARIOS
+
+
+def _load(name: str, *sets: str):
+    return load_scenario(SCENARIOS / f"{name}.yaml", overrides=list(sets))
+
+
+def _sim(name: str, seeds: list[int], *sets: str, steps: int = 10**9) -> Simulation:
+    sc = _load(name, *sets)
+    return Simulation(sc.model, sc.trees, seeds, steps=steps)
+
+
+# -- individual-level switches ---------------------------------------------------------------
+
+
+def test_gradient_walkers_become_beacons_and_crowded_beacons_become_walkers() -> None:
+    sim = _sim("gradient", [0, 1, 2], "world.food.distance=4.0")
+    beacon = sim.scenario.swarm.roles.index("beacon")
+    became_beacon = became_walker = 0
+    prev = sim.bb["role"].copy()
+    for _ in range(300):
+        sim.step()
+        role = sim.bb["role"]
+        became_beacon += int(((prev != beacon) & (role == beacon)).sum())
+        became_walker += int(((prev == beacon) & (role != beacon)).sum())
+        prev = role.copy()
+    assert became_beacon > 20 and became_walker > 5
+    # the field expands away from the nest: beacons end up spread over more than a metre
+    r = np.hypot(sim.pos[..., 0], sim.pos[..., 1])
+    assert (np.where(sim.bb["role"].reshape(3, -1) == beacon, r, 0).max(axis=1) > 1.0).all()
+
+
+def test_beacon_to_walker_needs_more_than_four_beacons_heard() -> None:
+    sim = _sim("gradient", [5], "world.food.distance=4.0")
+    beacon = sim.scenario.swarm.roles.index("beacon")
+    for _ in range(200):
+        before = sim.bb["role"].copy()
+        sent = sim.messages["role"].copy()  # what the robots hear during this step
+        sim.step()
+        ctx = sim.last_ctx
+        assert ctx is not None
+        heard_beacons = (ctx.radio.heard & (sent[ctx.radio.world_of] == beacon)).sum(1)
+        left = (before == beacon) & (sim.bb["role"] != beacon)
+        assert (heard_beacons[left] > 4).all()
+
+
+# -- colony-level switches -------------------------------------------------------------------
+
+
+def _run_until(sim: Simulation, done, limit: int) -> int:
+    for _ in range(limit):
+        sim.step()
+        if done(sim):
+            return sim.step_count
+    raise AssertionError(f"condition not reached in {limit} steps")
+
+
+def test_adaptive_switches_every_robot_to_sweeper_when_no_walkers_are_left() -> None:
+    sim = _sim("adaptive", [0, 1], "world.food.distance=4.5")
+    sweeper = sim.machine.names.index("sweeper")
+    walker = sim.scenario.swarm.roles.index("walker")
+    last_walker_seen = np.zeros(2, dtype=int)
+
+    def all_switched(s: Simulation) -> bool:
+        role = s.bb["role"].reshape(2, -1)
+        phase = s.bb["phase"].reshape(2, -1)
+        gradient_walkers = ((role == walker) & (phase == 0)).any(axis=1)
+        last_walker_seen[gradient_walkers] = s.step_count
+        return bool((phase == sweeper).all())
+
+    _run_until(sim, all_switched, 3000)
+    for w, r in enumerate(sim.results()):
+        stats = r.phases["sweeper"]
+        assert stats["robots"] == 20
+        # nobody switched while walkers were still around, and the colony switched together
+        assert stats["first"] > last_walker_seen[w]
+        assert stats["spread"] <= 40
+
+
+def test_adaptive_pullers_flood_random_walk_after_two_sweeps() -> None:
+    sim = _sim("adaptive", [2], "world.food.distance=4.9")
+    rw = sim.machine.names.index("random_walk")
+    _run_until(sim, lambda s: bool((s.bb["phase"] == rw).all()), 40000)
+    stats = sim.results()[0].phases
+    assert stats["random_walk"]["robots"] == 20
+    assert stats["random_walk"]["spread"] <= 40
+    pullers = sim.bb["puller"].astype(bool)
+    turns = sim.bb["clock_angle"][pullers] / (2 * np.pi)
+    assert turns.max() >= 2.0  # the puller that raised the flood had swept twice
+    assert sim.bb["give_up"].all()
+
+
+def test_adaptive_switch_still_happens_with_ten_percent_message_loss() -> None:
+    base = _sim("adaptive", [3], "world.food.distance=4.5")
+    lossy = _sim("adaptive", [3], "world.food.distance=4.5", "swarm.message_loss=0.1")
+    sweeper = base.machine.names.index("sweeper")
+    t0 = _run_until(base, lambda s: bool((s.bb["phase"] == sweeper).all()), 3000)
+    t1 = _run_until(lossy, lambda s: bool((s.bb["phase"] == sweeper).all()), 6000)
+    assert t1 > 0 and t0 > 0
+
+
+# -- each scenario near and far ---------------------------------------------------------------
+
+
+def _found(name: str, distance: float, seeds: int, steps: int) -> list:
+    sc = _load(name, f"world.food.distance={distance}")
+    return run_seeds(sc.model, sc.trees, range(seeds), steps=steps)
+
+
+def test_gradient_finds_near_food_fast_and_far_food_never() -> None:
+    near = _found("gradient", 0.75, 6, 1500)
+    far = _found("gradient", 3.0, 6, 1500)
+    assert sum(r.found for r in near) >= 5
+    assert all(r.time_found < 300 for r in near if r.found)
+    assert sum(r.returned for r in near) > 50  # walkers carry food home along the field
+    assert not any(r.found for r in far)
+
+
+def test_random_walk_finds_near_food() -> None:
+    near = _found("random_walk", 1.0, 4, 6000)
+    assert sum(r.found for r in near) >= 3
+
+
+# -- robots know only what they sense and hear --------------------------------------------------
+
+
+def test_tick_context_carries_no_global_state() -> None:
+    fields = set(TickContext.__dataclass_fields__)
+    assert fields == {"step", "n", "seeds", "world_of", "local", "bb", "senses", "radio", "hardware",
+                      "roles", "signals"}
+    sim = _sim("adaptive", [0], "world.food.distance=2.0")
+    sim.step()
+    ctx = sim.last_ctx
+    assert ctx is not None
+    for value in vars(ctx).values():
+        assert value is not sim.pos and value is not sim.food and value is not sim.metrics
+
+
+def test_garbage_in_the_metrics_changes_nothing_the_robots_do(monkeypatch) -> None:
+    clean = run_seeds(_load("adaptive").model, _load("adaptive").trees, [4, 5], steps=400)
+    from swarmbt.world import metrics
+
+    def scribble(self, step, at_food, phase, active):  # the metrics layer records nonsense
+        self.time_found[:] = step * 7
+        self.found_phase[:] = -3
+
+    monkeypatch.setattr(metrics.Metrics, "observe_food", scribble)
+    dirty = run_seeds(_load("adaptive").model, _load("adaptive").trees, [4, 5], steps=400)
+    assert [r.state_digest for r in clean] == [r.state_digest for r in dirty]
