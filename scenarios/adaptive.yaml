@@ -4,7 +4,7 @@ extends: include/paper.yaml
 steps: 40000
 stop: {after_found: 2000}
 signals:
-  walker_gradient: {gradient: {source: hears_walker, relay: beacon, max_hops: 20}}
+  walker_gradient: {gradient: {source: hears_walker, relay: beacon, max_hops: 8}}
   give_up: {flood: {}}
 phases:
   initial: gradient

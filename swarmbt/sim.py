@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt.bt.context import Blackboard, KeySpec, TickContext
+from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses, TickContext
 from swarmbt.bt.node import WorldInfo
 from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.phases import PhaseMachine
@@ -133,6 +133,8 @@ class Simulation:
         # pairs this close are what proximity sensing and the motion governor look at
         self.near_range = 3.5 * scenario.swarm.body_radius + 2.0 * scenario.swarm.max_speed
         self.last_ctx: TickContext | None = None
+        self._full_senses: Senses | None = None
+        self._full_radio: Radio | None = None
 
     # -- the step pipeline ---------------------------------------------------------------------
 
@@ -141,14 +143,21 @@ class Simulation:
         t = self.step_count + 1
         sw = self.scenario.swarm
         active_rows = self.active[self.world_of]
+        act = np.flatnonzero(self.active)
+        full = len(act) == self.worlds
+        # stages 1-2 look at the active worlds only: a stopped world costs nothing
+        pos_a = self.pos if full else self.pos[act]
+        head_a = self.heading if full else self.heading[act]
+        puller = self.bb["puller"].reshape(self.worlds, self.n)
         # 1. sense
-        pairs = pairwise(self.pos, self.heading, self.near_range)
-        senses = sense(self.scenario, self.pos, self.heading, self.food, pairs,
-                       self.bb["puller"].reshape(self.worlds, self.n))
-        self.metrics.observe_food(t, senses.at_food, self.bb["phase"], self.active)
+        pairs = pairwise(pos_a, head_a, self.near_range)
+        senses = sense(self.scenario, pos_a, head_a, self.food[act], pairs, puller[act])
         # 2. hear
-        radio = hear(pairs, comm_range=sw.comm_range, message_loss=sw.message_loss, seeds=self.seeds,
-                     step=t, messages=self.messages, world_of=self.world_of)
+        radio = hear(pairs, comm_range=sw.comm_range, message_loss=sw.message_loss, seeds=self.seeds[act],
+                     step=t, messages=self.messages, world_of=self.world_of[: len(act) * self.n])
+        if not full:
+            senses, radio = self._scatter(act, senses, radio)
+        self.metrics.observe_food(t, senses.at_food, self.bb["phase"], self.active)
         # 3. signals
         self.signals.update(self.bb, senses, radio, active_rows)
         # 4. decide
@@ -170,9 +179,9 @@ class Simulation:
         heading, speed = unicycle(self.bb["cmd_x"], self.bb["cmd_y"], self.heading.reshape(-1),
                                   max_speed=sw.max_speed, max_turn=sw.max_turn)
         self.heading = np.where(active_rows, heading, self.heading.reshape(-1)).reshape(self.worlds, self.n)
-        speed = governor(speed.reshape(self.worlds, self.n), self.heading, self.pos, pairs,
-                         body_radius=sw.body_radius, arena_radius=self.scenario.world.arena_radius,
-                         max_speed=sw.max_speed)
+        speed = speed.reshape(self.worlds, self.n)
+        speed[act] = governor(speed[act], self.heading[act], pos_a, pairs, body_radius=sw.body_radius,
+                              arena_radius=self.scenario.world.arena_radius, max_speed=sw.max_speed)
         vel = np.stack([speed * np.cos(self.heading), speed * np.sin(self.heading)], axis=2)
         self.physics.step(vel, self.active, self.pos)
         # 7. broadcast
@@ -185,6 +194,28 @@ class Simulation:
             self.active &= ~(found & (t >= self.metrics.time_found + self.after_found))
         if t >= self.cap:
             self.active[:] = False
+
+    def _scatter(self, act: NDArray[np.intp], senses: Senses, radio: Radio) -> tuple[Senses, Radio]:
+        """Senses and radio of the active worlds, placed in full-batch arrays at their own rows.
+
+        Rows of stopped worlds keep stale values; no tree ticks them and no signal is written
+        for them, so nothing reads them.
+        """
+        if self._full_senses is None or self._full_radio is None:
+            m, n = self.rows, self.n
+            z = np.zeros(m, dtype=bool)
+            self._full_senses = Senses(z.copy(), z.copy(), z.copy(), np.full(m, np.nan))
+            f = np.zeros((m, n))
+            self._full_radio = Radio(np.zeros((m, n), dtype=bool), f.copy(), f.copy(), f.copy(), f.copy(),
+                                     self.messages, self.world_of)
+        rows = (act[:, None] * self.n + np.arange(self.n)[None, :]).reshape(-1)
+        fs, fr = self._full_senses, self._full_radio
+        for name in ("at_nest", "at_food", "obstacle_ahead", "compass"):
+            getattr(fs, name)[rows] = getattr(senses, name)
+        for name in ("heard", "range", "bearing", "rel_x", "rel_y"):
+            getattr(fr, name)[rows] = getattr(radio, name)
+        fr.messages = self.messages
+        return fs, fr
 
     def _switch(self, ctx: TickContext, rows: NDArray[np.intp], t: int) -> None:
         if len(rows) == 0:

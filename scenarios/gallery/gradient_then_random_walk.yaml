@@ -6,7 +6,7 @@ extends: ../include/paper.yaml
 steps: 20000
 stop: {after_found: 1000}
 signals:
-  walker_gradient: {gradient: {source: hears_walker, relay: beacon, max_hops: 20}}
+  walker_gradient: {gradient: {source: hears_walker, relay: beacon, max_hops: 8}}
 phases:
   initial: gradient
   gradient:
