@@ -1,8 +1,8 @@
 name: adaptive
 description: gradient first, sweeper when no walkers are left, random walk after two empty sweeps (paper 3.3)
 extends: include/paper.yaml
-steps: 40000
-stop: {after_found: 2000}
+steps: 20000
+stop: {after_found: 1000}
 signals:
   walker_gradient: {gradient: {source: hears_walker, relay: beacon, max_hops: 8}}
   give_up: {flood: {}}

@@ -1,8 +1,8 @@
 name: random_walk
 description: every robot random-walks (the last resort; no coordination)
 extends: include/paper.yaml
-steps: 40000
-stop: {after_found: 2000}
+steps: 20000
+stop: {after_found: 1000}
 phases:
   initial: random_walk
   random_walk:
