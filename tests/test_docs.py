@@ -1,0 +1,36 @@
+"""The README and docs show what the code does: the quickstart commands, the adaptive scenario."""
+
+from __future__ import annotations
+
+import re
+
+from tests.shipped import ROOT
+
+
+def _fenced(text: str) -> list[str]:
+    return re.findall(r"```(?:bash|sh|console|shell|yaml)?\n(.*?)```", text, re.S)
+
+
+def test_readme_quickstart_is_two_commands_and_ci_runs_the_test_one() -> None:
+    readme = (ROOT / "README.md").read_text()
+    quick = readme.split("## Quickstart", 1)[1].split("\n## ", 1)[0]
+    commands = [line for block in _fenced(quick) for line in block.splitlines() if line.strip()]
+    assert len(commands) == 2
+    run, test = commands
+    assert "pip install" in run and "swarmbt run scenarios/" in run
+    assert "pip install" in test and "python -m pytest" in test
+    assert test in (ROOT / ".ci" / "run").read_text()
+    scenario = run.rsplit("swarmbt run ", 1)[1].split()[0]
+    assert (ROOT / scenario).is_file()
+
+
+def test_readme_shows_the_adaptive_scenario_as_shipped() -> None:
+    readme = (ROOT / "README.md").read_text()
+    shipped = (ROOT / "scenarios" / "adaptive.yaml").read_text()
+    assert shipped in [block for block in _fenced(readme)]
+
+
+def test_every_docs_page_the_readme_links_exists() -> None:
+    readme = (ROOT / "README.md").read_text()
+    for link in re.findall(r"\]\(((?:docs|scenarios|swarmbt)/[^)#]+)\)", readme):
+        assert (ROOT / link).exists(), link
