@@ -1,7 +1,7 @@
 name: adaptive
 description: gradient first, sweeper when no walkers are left, random walk after two empty sweeps (paper 3.3)
 extends: include/paper.yaml
-steps: 20000
+steps: 17000
 stop: {after_found: 1000}
 signals:
   walker_gradient: {gradient: {source: hears_walker, relay: beacon, max_hops: 8}}
