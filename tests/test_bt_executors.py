@@ -7,21 +7,19 @@ and with which status).
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pytest
 import yaml
 
 from swarmbt import rng
 from swarmbt.bt import status as st
-from swarmbt.bt.context import Blackboard, IndexArray, KeySpec, Radio, Senses, TickContext
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo
 from swarmbt.bt.runner import NodeStatusError, TreeRunner, build_runner
 from swarmbt.bt.scripted import IsolatedRegistry, Scripted, ScriptedSilent, scripted_registry
-from swarmbt.bt.spec import KeyPath, TreeSpec, parse_tree
+from swarmbt.bt.spec import TreeSpec, parse_tree
 from swarmbt.errors import RegistryError, ScenarioError
-from swarmbt.scenario.model import SwarmSpec
+from tests.bt_doubles import blank_context, no_subtrees
 
 S, F, R, INVALID = int(st.SUCCESS), int(st.FAILURE), int(st.RUNNING), int(st.INVALID)
 EXECUTORS = ["batched", "py_trees"]
@@ -29,28 +27,11 @@ WORLD = WorldInfo(signals={}, roles=("walker", "beacon"), robots=4, pullers=0)
 
 
 def _ctx(step: int, *, worlds: int = 1, n: int = 1) -> TickContext:
-    rows = worlds * n
-    world_of, local = np.divmod(np.arange(rows), n)
-    flags = np.zeros(rows, dtype=bool)
-    pair = np.zeros((rows, n))
-    return TickContext(
-        step=step,
-        n=n,
-        seeds=np.arange(worlds, dtype=np.uint64),
-        world_of=world_of,
-        local=local,
-        bb=Blackboard(rows),
-        senses=Senses(flags, flags.copy(), flags.copy(), np.full(rows, np.nan)),
-        radio=Radio(
-            np.zeros((rows, n), dtype=bool), pair, pair.copy(), pair.copy(), pair.copy(), {}, world_of
-        ),
-        hardware=SwarmSpec(),
-        roles=("walker", "beacon"),
-    )
+    return blank_context(step, worlds=worlds, n=n)
 
 
-def _no_subtrees(name: str, path: KeyPath) -> tuple[Any, KeyPath]:
-    raise ScenarioError(f"no tree '{name}'", path)
+_no_subtrees = no_subtrees
+
 
 
 def _spec(text: str, registry: IsolatedRegistry | None = None) -> TreeSpec:

@@ -15,13 +15,12 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from swarmbt.bt.context import Blackboard, Radio, Senses, TickContext
+from swarmbt.bt.context import TickContext
 from swarmbt.bt.node import WorldInfo
 from swarmbt.bt.runner import build_runner
 from swarmbt.bt.scripted import Event, scripted_registry
-from swarmbt.bt.spec import SIMPLE_DECORATORS, KeyPath, count_nodes, parse_tree
-from swarmbt.errors import ScenarioError
-from swarmbt.scenario.model import SwarmSpec
+from swarmbt.bt.spec import SIMPLE_DECORATORS, count_nodes, parse_tree
+from tests.bt_doubles import blank_context, no_subtrees
 
 WORLDS, ROBOTS = 2, 3
 ROWS = WORLDS * ROBOTS
@@ -30,28 +29,11 @@ REGISTRY = scripted_registry()
 
 
 def _ctx(step: int) -> TickContext:
-    rows, n = ROWS, ROBOTS
-    world_of, local = np.divmod(np.arange(rows), n)
-    flags = np.zeros(rows, dtype=bool)
-    pair = np.zeros((rows, n))
-    return TickContext(
-        step=step,
-        n=n,
-        seeds=np.arange(WORLDS, dtype=np.uint64),
-        world_of=world_of,
-        local=local,
-        bb=Blackboard(rows),
-        senses=Senses(flags, flags.copy(), flags.copy(), np.full(rows, np.nan)),
-        radio=Radio(
-            np.zeros((rows, n), dtype=bool), pair, pair.copy(), pair.copy(), pair.copy(), {}, world_of
-        ),
-        hardware=SwarmSpec(),
-        roles=("walker", "beacon"),
-    )
+    return blank_context(step, worlds=WORLDS, n=ROBOTS)
 
 
-def _no_subtrees(name: str, path: KeyPath) -> tuple[Any, KeyPath]:
-    raise ScenarioError(f"no tree '{name}'", path)
+_no_subtrees = no_subtrees
+
 
 
 # -- random trees ----------------------------------------------------------------------------------
