@@ -1,19 +1,26 @@
-"""Shared pieces of the node library: parameter checks against the scenario, and row-safe reductions.
+"""Shared pieces of the node library: parameter checks, row-safe reductions, steering, spring links.
 
 Every node computes each robot's result from that robot's rows only, and the two executors call a
 node with all rows at once or one row at a time. The helpers here are written so that the result
 for a row is bit-identical either way: reductions over the neighbour axis run on C-contiguous
 copies (NumPy's pairwise summation depends on memory layout), and a robot never counts itself as a
 neighbour even if a radio model forgets to mask the diagonal.
+
+They are also where the node library spends its time, so they are written for few NumPy calls per
+node (at 20 robots a call costs about as much as its arithmetic) and no (rows, n, n) temporaries
+(at 2000 robots those dominate): :func:`steer_clear` and :func:`relative_links` work only on the
+pairs that matter, with exactly the arithmetic of the all-pairs formulas they replace.
 """
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Iterable
 
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.node import WorldInfo
 from swarmbt.errors import ScenarioError, did_you_mean
@@ -62,9 +69,11 @@ def require_signal(world: WorldInfo, signal: str, param: str, kinds: Iterable[st
 
 def neighbours(ctx: TickContext, idx: IndexArray) -> NDArray[np.bool_]:
     """(len(idx), n): which senders of its world each robot heard this step, never itself."""
-    heard = np.asarray(ctx.radio.heard[idx], dtype=bool)
-    own = ctx.local[idx]
-    return heard & (np.arange(ctx.n)[None, :] != own[:, None])
+    mask = ctx.radio.heard[idx]
+    if mask.dtype != np.bool_:
+        mask = mask.astype(bool)
+    mask[np.arange(len(idx)), ctx.local[idx]] = False
+    return mask
 
 
 def sent(ctx: TickContext, idx: IndexArray, key: str) -> np.ndarray:
@@ -86,7 +95,21 @@ def row_sum(values: np.ndarray) -> NDArray[np.float64]:
 
 def row_count(mask: np.ndarray) -> NDArray[np.int64]:
     """Number of true entries per row."""
-    return np.count_nonzero(np.ascontiguousarray(mask), axis=1).astype(np.int64)
+    return np.add.reduce(np.asarray(mask, dtype=np.bool_), axis=1, dtype=np.int64)
+
+
+def verdict(ok: np.ndarray) -> NDArray[np.int8]:
+    """SUCCESS where ``ok`` is true, FAILURE elsewhere: ``status.from_bool`` in one NumPy call."""
+    if ok.dtype != np.bool_:
+        ok = ok.astype(bool)
+    return np.subtract(status.FAILURE, ok, dtype=np.int8)
+
+
+def constant(code: np.int8, m: int) -> NDArray[np.int8]:
+    """A fresh int8 array of ``m`` copies of the status ``code``."""
+    out = np.empty(m, dtype=np.int8)
+    out.fill(code)
+    return out
 
 
 def rotate(x: np.ndarray, y: np.ndarray, angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -123,63 +146,289 @@ def steer_clear(
     it turns and it would rock back and forth. Hemmed in on every side, it drives where it closes
     least on its neighbours, which the world allows slowly. Touching nothing, it asks for ``want``.
     """
-    reach = np.float64(CONTACT_RADII) * np.float64(ctx.hardware.body_radius)
     ranges = np.asarray(ctx.radio.range[idx], dtype=np.float64)
-    touching = neighbours(ctx, idx) & (ranges < reach)
-    blocked = np.asarray(ctx.senses.obstacle_ahead[idx], dtype=bool)
-    touching = np.concatenate([touching, blocked[:, None]], axis=1)
-    busy = touching.any(axis=1)
-    memory = ctx.bb[spin_key]
-    memory[idx[~busy]] = 0
-    out = np.array(want, dtype=np.float64)
-    if busy.any():
-        b = np.flatnonzero(busy)
-        bearings = np.asarray(ctx.radio.bearing[idx[b]], dtype=np.float64)
-        bearings = np.concatenate([bearings, np.zeros((len(b), 1))], axis=1)
-        out[b] = _steer(ctx, idx[b], out[b], side[b], touching[b], bearings, memory)
-    return out
+    return steer_rows(ctx, idx, want, side, ctx.bb[spin_key], neighbours(ctx, idx), ranges)
 
 
-def _steer(
+def steer_rows(
     ctx: TickContext,
     idx: IndexArray,
     want: np.ndarray,
     side: np.ndarray,
-    touching: NDArray[np.bool_],
-    bearings: NDArray[np.float64],
     memory: np.ndarray,
+    mask: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    bearings: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
-    """:func:`steer_clear` for robots that touch something."""
-    hw_turn = np.float64(ctx.hardware.max_turn)
+    """:func:`steer_clear` for a node that already holds the rows' neighbour ``mask`` and ``ranges``.
+
+    ``memory`` is the spin column; ``bearings`` (the rows' ``radio.bearing``) is read when not given.
+    Only robots that touch something pay for the candidates, and only their touching bodies enter
+    the sums: a robot touches a few bodies, not all ``n`` senders of its world.
+    """
+    reach = np.float64(CONTACT_RADII) * np.float64(ctx.hardware.body_radius)
+    touching = mask & (ranges < reach)
+    blocked = np.asarray(ctx.senses.obstacle_ahead[idx], dtype=bool)
+    busy = touching.any(axis=1) | blocked
+    out = np.array(want, dtype=np.float64)
+    b = np.flatnonzero(busy)
+    if len(b) == 0:
+        memory[idx] = 0
+        return out
+    rows = idx[b]
+    spun = memory[rows].astype(np.float64)
+    memory[idx] = 0
+    bearing_b = np.asarray(ctx.radio.bearing[rows] if bearings is None else bearings[b], dtype=np.float64)
+    out[b], spin = _steer(
+        np.float64(ctx.hardware.max_turn), out[b], side[b], touching[b], blocked[b], bearing_b, spun
+    )
+    memory[rows] = spin.astype(memory.dtype)
+    return out
+
+
+def _steer(
+    hw_turn: np.float64,
+    want: np.ndarray,
+    side: np.ndarray,
+    touching: NDArray[np.bool_],
+    blocked: NDArray[np.bool_],
+    bearings: NDArray[np.float64],
+    spun: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`steer_clear` for robots that touch something: their directions and new spin memory.
+
+    Each touching body (and the obstacle straight ahead, at bearing 0) is one (robot, body) pair;
+    the closing of every candidate on every pair is one row of a (pairs, 34) array -- the 17
+    candidate motions and the 17 candidates -- and a robot's closing is the maximum over its pairs.
+    """
+    k = len(want)
+    ext = np.concatenate([touching, blocked[:, None]], axis=1)
+    rp, jp = np.nonzero(ext)  # row-major: each robot's pairs are consecutive
+    pair = np.concatenate([bearings, np.zeros((k, 1))], axis=1)[rp, jp]
+    cb = np.cos(pair)[:, None]
+    sb = np.sin(pair)[:, None]
+    first = np.searchsorted(rp, np.arange(k))
+
     cand = want[:, None] + side[:, None] * _OFFSETS[None, :]
     cand = np.arctan2(np.sin(cand), np.cos(cand))
-    motion = np.clip(cand, -hw_turn, hw_turn)
-    cb = np.cos(bearings)[:, None, :]
-    sb = np.sin(bearings)[:, None, :]
-
-    def closing(directions: np.ndarray) -> NDArray[np.float64]:
-        """Per candidate, the most it closes on any touching body (cosine; -2 when none)."""
-        c = np.cos(directions)[:, :, None] * cb + np.sin(directions)[:, :, None] * sb
-        return np.asarray(np.where(touching[:, None, :], c, -2.0).max(axis=2), dtype=np.float64)
+    motion = np.minimum(np.maximum(cand, -hw_turn), hw_turn)  # np.clip, for bounds that are not 0
+    directions = np.concatenate([motion, cand], axis=1)
+    # per pair and direction: cos(direction - bearing), the rate the motion closes on that body
+    closing = np.maximum.reduceat(np.cos(directions)[rp] * cb + np.sin(directions)[rp] * sb, first, axis=0)
+    c = len(_OFFSETS)
 
     # a candidate more than a right angle beyond the world's turn gives no forward speed at all
     drives = np.cos(cand - motion) > 1e-9
-    move_closing = np.where(drives, closing(motion), 2.0)
+    move_closing = np.where(drives, closing[:, :c], 2.0)
     can_move = move_closing <= 1e-9
-    can_face = closing(cand) <= 1e-9
+    can_face = closing[:, c:] <= 1e-9
 
-    def pick(choice: np.ndarray) -> NDArray[np.float64]:
-        return np.take_along_axis(cand, choice[:, None], axis=1)[:, 0]
+    rows = np.arange(k)
+    drive = cand[rows, np.argmax(can_move, axis=1)]
+    face = cand[rows, np.argmax(can_face, axis=1)]
+    squeeze = cand[rows, np.argmin(move_closing, axis=1)]
 
-    drive = pick(np.argmax(can_move, axis=1))
-    face = pick(np.argmax(can_face, axis=1))
-    squeeze = pick(np.argmin(move_closing, axis=1))
-
-    spun = memory[idx].astype(np.float64)
     turn = np.where(spun != 0, spun, np.where(face >= 0, 1.0, -1.0))
     moves = can_move.any(axis=1)
     spins = ~moves & can_face.any(axis=1)
-    memory[idx] = np.where(spins, turn, 0).astype(memory.dtype)
     # straight behind, on the chosen side: the world turns the robot on the spot by max_turn
     behind = turn * np.float64(np.pi)
-    return np.asarray(np.where(moves, drive, np.where(spins, behind, squeeze)), dtype=np.float64)
+    heading = np.where(moves, drive, np.where(spins, behind, squeeze))
+    return np.asarray(heading, dtype=np.float64), np.where(spins, turn, 0)
+
+
+_SQUARED_LOW, _SQUARED_HIGH = 1.0 - 1e-9, 1.0 + 1e-9
+_SQUARED_SAFE = (1e-290, 1e290)  # squared ranges far from underflow and overflow
+_NOT_BLOCKER = np.array([np.inf, 0.0])  # added to a range: inf for robots that cannot block
+_ALL_PAIRS = 16384  # up to this many (robot, j, k) triples, one pass over all pairs costs less
+_FRESH_BYTES = 65536  # arrays up to this size are allocated afresh (cheap); larger ones are reused
+
+
+def relative_links(
+    mask: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """``mask`` without the links to neighbours j that some ``blockers`` neighbour k blocks.
+
+    k blocks j when it is nearer than j both to the robot and to j: ``ranges[k] < ranges[j]`` and
+    ``hypot(rel_x[j] - rel_x[k], rel_y[j] - rel_y[k]) < ranges[j]`` -- the relative-neighbourhood
+    test, row by row, with the same result as evaluating it for every (j, k) pair at once.
+
+    It is computed without the (rows, n, n) array of every pair: each robot's blockers are tried
+    from the nearest out, a link leaves the search once blocked or once the next blocker is no
+    nearer than it, and a row leaves once no link of it is still in question (the nearest one or
+    two blockers settle almost every link). Squared distances decide wherever they lie more than a
+    relative 1e-9 from the squared range; ``hypot`` itself decides the rest, so the outcome is the
+    hypot test's, bit for bit. Work arrays are (n, rows), so that per-robot values broadcast and
+    reduce along contiguous memory, and are reused from call to call. A handful of robots (a world
+    ticked alone) take every pair at once instead, with the same squared-distance test.
+    """
+    m, n = mask.shape
+    if m == 0 or n == 0:
+        return mask.copy()
+    b = np.asarray(blockers, dtype=np.bool_)
+    if m * n * n <= _ALL_PAIRS:
+        r2 = ranges * ranges
+        if (mask & ~((r2 > _SQUARED_SAFE[0]) & (r2 < _SQUARED_SAFE[1]))).any():
+            return _relative_links_dense(mask, b, ranges, rel_x, rel_y)
+        return _relative_links_squared(mask, b, ranges, rel_x, rel_y)
+    todo = np.ascontiguousarray(mask.T)
+    rr, hi, lo, key, xs, ys, dx, dy = _workspace((n, m))
+    np.copyto(rr, ranges.T)
+    np.multiply(rr, rr, out=hi)
+    if (todo & ~((hi > _SQUARED_SAFE[0]) & (hi < _SQUARED_SAFE[1]))).any():
+        return _relative_links_dense(mask, b, ranges, rel_x, rel_y)
+    np.multiply(hi, _SQUARED_LOW, out=lo)
+    hi *= _SQUARED_HIGH
+    # the next blocker to try is the nearest one not tried yet (tried ones become inf)
+    _NOT_BLOCKER.take(b.T.view(np.uint8), out=key)
+    key += ranges.T
+    np.copyto(xs, rel_x.T)
+    np.copyto(ys, rel_y.T)
+    blocked = np.zeros((n, m), dtype=bool)
+    with np.errstate(over="ignore", invalid="ignore"):  # far-off coordinates square to inf: not nearer
+        _search(key, rr, lo, hi, xs, ys, todo, blocked, dx, dy)
+    return np.ascontiguousarray(mask & ~blocked.T)
+
+
+_SCRATCH = threading.local()
+
+
+def _workspace(shape: tuple[int, int], count: int = 8, name: str = "relative") -> list[NDArray[np.float64]]:
+    """``count`` float64 scratch arrays of ``shape``, kept per thread under ``name``.
+
+    Every caller writes what it reads, so the reuse changes no result; it saves the page faults of
+    fresh arrays of (rows × n) floats, which cost as much as the arithmetic on them.
+    """
+    pool: dict[str, list[NDArray[np.float64]]] | None = getattr(_SCRATCH, "pool", None)
+    if pool is None:
+        pool = _SCRATCH.pool = {}
+    bufs = pool.get(name)
+    if bufs is None or bufs[0].shape != shape:
+        bufs = pool[name] = [np.empty(shape) for _ in range(count)]
+    return bufs
+
+
+def _search(
+    key: NDArray[np.float64],
+    rr: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    xs: NDArray[np.float64],
+    ys: NDArray[np.float64],
+    todo: NDArray[np.bool_],
+    blocked: NDArray[np.bool_],
+    dx_buf: NDArray[np.float64],
+    dy_buf: NDArray[np.float64],
+) -> None:
+    """The loop of :func:`relative_links` over (n, rows) arrays: marks ``blocked`` in place.
+
+    ``key`` (tried blockers become inf) and the other arrays are consumed; ``dx_buf`` and
+    ``dy_buf`` are scratch space.
+    """
+    n, m = key.shape
+    cols: NDArray[np.intp] | None = None  # robots still searched (None: all)
+    pick = np.arange(m)
+    for _ in range(n):
+        nearest = np.minimum.reduce(key, axis=0)
+        live = todo & (nearest[None, :] < rr)  # links that this blocker is nearer than
+        alive = live.any(axis=0)
+        left = np.count_nonzero(alive)
+        if left == 0:
+            break
+        k = (key == nearest[None, :]).argmax(axis=0)
+        key[k, pick] = np.inf
+        if 2 * left < len(alive):  # drop the robots that are settled
+            keep = np.flatnonzero(alive)
+            cols = keep if cols is None else cols[keep]
+            live, k = live[:, keep], k[keep]
+            key, rr, lo, hi, xs, ys = key[:, keep], rr[:, keep], lo[:, keep], hi[:, keep], xs[:, keep], ys[:, keep]
+            pick = np.arange(left)
+        xk, yk = xs[k, pick][None, :], ys[k, pick][None, :]
+        d, dy = dx_buf[:, : len(pick)], dy_buf[:, : len(pick)]
+        np.subtract(xs, xk, out=d)
+        d *= d
+        np.subtract(ys, yk, out=dy)
+        dy *= dy
+        d += dy
+        hit = live & (d < lo)
+        unsure = live & (d <= hi)
+        unsure ^= hit
+        if unsure.any():
+            hit |= unsure & (np.hypot(xs - xk, ys - yk) < rr)
+        if cols is None:
+            blocked |= hit
+        else:
+            blocked[:, cols] |= hit
+        todo = live ^ hit
+
+
+def _relative_links_dense(
+    mask: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """:func:`relative_links` over every (j, k) pair at once: for ranges too small or too large for
+    squared distances to be trusted."""
+    djk = np.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
+    dij = ranges[:, :, None]
+    blocker = blockers[:, None, :] & (ranges[:, None, :] < dij) & (djk < dij)
+    return mask & ~blocker.any(axis=2)
+
+
+def _relative_links_squared(
+    mask: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """:func:`relative_links` over every (j, k) pair at once, squared distances deciding where sure."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = rel_x[:, :, None] - rel_x[:, None, :]
+        d *= d
+        dy = rel_y[:, :, None] - rel_y[:, None, :]
+        dy *= dy
+        d += dy
+        r2 = (ranges * ranges)[:, :, None]
+        nearer = blockers[:, None, :] & (ranges[:, None, :] < ranges[:, :, None])
+        hit = nearer & (d < r2 * _SQUARED_LOW)
+        unsure = nearer & (d <= r2 * _SQUARED_HIGH)
+        unsure ^= hit
+        if unsure.any():
+            djk = np.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
+            hit |= unsure & (djk < ranges[:, :, None])
+    return mask & ~hit.any(axis=2)
+
+
+def spring_sums(
+    mask: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+    a_over_rc: np.float64,
+    b: np.float64,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per row, the sums of k·rel_x and k·rel_y over the links in ``mask``, k = a/r_c − b/r.
+
+    The spring law of the sweeper (F = a·r/r_c − b·r̂, written as k·r). Each link's term is
+    computed only where ``mask`` holds (a robot keeps a few links of its n senders) and placed in
+    an otherwise zero (rows, n) array, so the sum runs over exactly the terms, and in exactly the
+    order, of summing ``where(mask, k * rel, 0)`` across the row.
+    """
+    at = np.flatnonzero(mask)
+    k = a_over_rc - b / np.ravel(ranges)[at]
+    if mask.size * 8 > _FRESH_BYTES:
+        fx, fy = _workspace(mask.shape, 2, "spring")
+        fx.fill(0.0)
+        fy.fill(0.0)
+    else:
+        fx, fy = np.zeros(mask.shape), np.zeros(mask.shape)
+    fx.ravel()[at] = k * np.ravel(rel_x)[at]
+    fy.ravel()[at] = k * np.ravel(rel_y)[at]
+    return row_sum(fx), row_sum(fy)

@@ -10,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, register
+
+from ._util import verdict
 
 
 @register
@@ -33,4 +34,4 @@ class Chance(Node):
     params: Params
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.uniform(self.stream, idx) < self.params.p)
+        return verdict(ctx.uniform(self.stream, idx) < self.params.p)

@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, register
+
+from ._util import verdict
 
 
 @register
@@ -25,7 +26,7 @@ class CarryingFood(Node):
         pass
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.bb["carrying"][idx].astype(bool))
+        return verdict(ctx.bb["carrying"][idx])
 
 
 @register
@@ -46,7 +47,7 @@ class PickUpFood(Node):
         carrying = ctx.bb["carrying"]
         ok = ctx.senses.at_food[idx] & ~carrying[idx].astype(bool)
         carrying[idx[ok]] = True
-        return status.from_bool(ok)
+        return verdict(ok)
 
 
 @register
@@ -68,4 +69,4 @@ class DropFood(Node):
         rows = idx[ok]
         carrying[rows] = False
         ctx.bb["delivered"][rows] += 1
-        return status.from_bool(ok)
+        return verdict(ok)

@@ -30,11 +30,13 @@ from ._util import (
     CLOCK_ANGLE,
     CLOCK_ANGLE_SPEC,
     TWO_PI,
+    constant,
     neighbours,
     require_role,
     require_signal,
-    row_sum,
     sent,
+    spring_sums,
+    verdict,
 )
 
 HALF_PI = np.float64(np.pi / 2)
@@ -80,13 +82,11 @@ class SpringForce(Node):
         ry = np.asarray(ctx.radio.rel_y[idx], dtype=np.float64)
         r = np.asarray(ctx.radio.range[idx], dtype=np.float64)
         mask &= r > 0  # a neighbour at zero range has no direction
-        safe = np.where(mask, r, 1.0)
-        k = np.float64(p.a) / np.float64(ctx.hardware.comm_range) - np.float64(p.b) / safe
-        fx = row_sum(np.where(mask, k * rx, 0.0))
-        fy = row_sum(np.where(mask, k * ry, 0.0))
+        a_rc = np.float64(p.a) / np.float64(ctx.hardware.comm_range)
+        fx, fy = spring_sums(mask, r, rx, ry, a_rc, np.float64(p.b))
         ctx.bb["force_x"][idx] += fx
         ctx.bb["force_y"][idx] += fy
-        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+        return constant(status.SUCCESS, len(idx))
 
 
 @register
@@ -140,7 +140,7 @@ class ClockForce(Node):
         ctx.bb["force_x"][rows] += c * np.cos(direction)
         ctx.bb["force_y"][rows] += c * np.sin(direction)
         clock[rows] = theta + TWO_PI / self.period(ctx.bb[p.signal][rows])
-        return status.from_bool(has)
+        return verdict(has)
 
 
 @register
@@ -165,7 +165,7 @@ class ClockTurnsAtLeast(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         angle = ctx.bb[CLOCK_ANGLE][idx].astype(np.float64)
-        return status.from_bool(angle >= np.float64(self.params.turns) * TWO_PI)
+        return verdict(angle >= np.float64(self.params.turns) * TWO_PI)
 
 
 @register
@@ -183,4 +183,4 @@ class ResetClock(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         ctx.bb[CLOCK_ANGLE][idx] = 0.0
-        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+        return constant(status.SUCCESS, len(idx))

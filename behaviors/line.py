@@ -32,7 +32,7 @@ from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, register
 
-from ._util import neighbours, relative_links, row_sum, sent
+from ._util import neighbours, relative_links, sent, spring_sums
 
 
 @register
@@ -84,8 +84,8 @@ class LineSpring(Node):
         if p.relative:
             # j is blocked when some heard k is nearer than j both to the robot and to j.
             mask = relative_links(mask, blockers, r, rx, ry)
-        safe = np.where(mask, r, 1.0)
-        k = np.float64(p.a) / np.float64(ctx.hardware.comm_range) - np.float64(p.b) / safe
-        ctx.bb["force_x"][idx] += row_sum(np.where(mask, k * rx, 0.0))
-        ctx.bb["force_y"][idx] += row_sum(np.where(mask, k * ry, 0.0))
+        a_rc = np.float64(p.a) / np.float64(ctx.hardware.comm_range)
+        fx, fy = spring_sums(mask, r, rx, ry, a_rc, np.float64(p.b))
+        ctx.bb["force_x"][idx] += fx
+        ctx.bb["force_y"][idx] += fy
         return np.full(len(idx), status.SUCCESS, dtype=np.int8)

@@ -18,13 +18,14 @@ from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 
-from ._util import SPIN_SPEC, heard_values, require_signal, row_count, steer_clear
+from ._util import SPIN_SPEC, constant, neighbours, require_signal, row_count, sent, steer_rows
 
 HALF_PI = np.float64(np.pi / 2)
 PI = np.float64(np.pi)
 
 FOLLOW_SPIN = "follow_gradient.spin"
 RANDOM_WALK_TURN = "random_walk.turn"
+_UNHEARD = np.int64(np.iinfo(np.int64).max)  # above any gradient value: never the least
 RANDOM_WALK_TURN_SPEC = KeySpec(
     np.float64, 0.0, "radians the random walker still means to turn (positive: to the left)"
 )
@@ -48,7 +49,7 @@ class HoldPosition(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         ctx.set_motion(idx, 0.0, 0.0)
-        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+        return constant(status.SUCCESS, len(idx))
 
 
 @register
@@ -87,26 +88,33 @@ class RandomWalk(Node):
         turn = memory[idx].astype(np.float64)
         u_new = ctx.uniform(self.stream, idx, 0)
         u_angle = ctx.uniform(self.stream, idx, 1)
-        u_side = ctx.uniform(self.stream, idx, 2)
+        turn = np.where(u_new < p.turn_chance, (2.0 * u_angle - 1.0) * np.float64(p.max_angle), turn)
 
-        fresh = u_new < p.turn_chance
-        turn = np.where(fresh, (2.0 * u_angle - 1.0) * np.float64(p.max_angle), turn)
-
-        blocked = np.asarray(ctx.senses.obstacle_ahead[idx], dtype=bool)
-        side = np.where(turn > 0, 1.0, np.where(turn < 0, -1.0, np.where(u_side < 0.5, 1.0, -1.0)))
-        away = side * (HALF_PI + u_angle * HALF_PI)
-        turn = np.where(blocked & (np.abs(turn) < HALF_PI), away, turn)
-
-        # Blocked: ask for the direction straight behind, which the world turns on the spot by
-        # max_turn. Free: ask for at most max_turn, which the world turns in one step at full speed.
-        want = np.where(blocked, side * PI, np.clip(turn, -hw_turn, hw_turn))
-        done = np.clip(want, -hw_turn, hw_turn)
-        left = turn - done
-        memory[idx] = np.where(np.sign(left) == np.sign(turn), left, 0.0)
+        # Free: ask for at most max_turn, which the world turns in one step at full speed, and keep
+        # the rest of the turn for later (none when it fits: turn - clip(turn) is then 0).
+        want = np.minimum(np.maximum(turn, -hw_turn), hw_turn)  # np.clip, for bounds that are not 0
+        left = turn - want
+        blocked = np.flatnonzero(ctx.senses.obstacle_ahead[idx])
+        if len(blocked):
+            # Blocked: ask for the direction straight behind, which the world turns on the spot by
+            # max_turn, after a turn of at least a quarter (the one started, else to a random side).
+            t = turn[blocked]
+            side = np.where(t > 0, 1.0, -1.0)
+            still = np.flatnonzero(t == 0)
+            if len(still):
+                u_side = ctx.uniform(self.stream, idx[blocked[still]], 2)
+                side[still] = np.where(u_side < 0.5, 1.0, -1.0)
+            away = side * (HALF_PI + u_angle[blocked] * HALF_PI)
+            t = np.where(np.abs(t) < HALF_PI, away, t)
+            w = side * PI
+            rest = t - np.minimum(np.maximum(w, -hw_turn), hw_turn)
+            want[blocked] = w
+            left[blocked] = np.where(np.sign(rest) == np.sign(t), rest, 0.0)
+        memory[idx] = left
 
         v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
         ctx.set_motion(idx, v * np.cos(want), v * np.sin(want))
-        return np.full(len(idx), status.RUNNING, dtype=np.int8)
+        return constant(status.RUNNING, len(idx))
 
 
 @register
@@ -145,40 +153,47 @@ class FollowGradient(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
-        mask, values = heard_values(ctx, idx, p.signal)
+        mask = neighbours(ctx, idx)
+        values = sent(ctx, idx, p.signal)
         useful = mask & (values > 0)
         hears = useful.any(axis=1)
         arrived = ctx.bb[p.signal][idx] == 1
-
-        big = np.iinfo(np.int64).max
-        vals = np.where(useful, values.astype(np.int64), big)
-        least = vals.min(axis=1, keepdims=True)
-        candidates = useful & (vals == least)
-        all_ranges = np.asarray(ctx.radio.range[idx], dtype=np.float64)
-        all_bearings = np.asarray(ctx.radio.bearing[idx], dtype=np.float64)
-        target = np.argmin(np.where(candidates, all_ranges, np.inf), axis=1)[:, None]
-        dist = np.take_along_axis(all_ranges, target, axis=1)[:, 0]
-        bearing = np.take_along_axis(all_bearings, target, axis=1)[:, 0]
-
-        body = np.float64(ctx.hardware.body_radius)
-        d_pass = np.float64(p.pass_distance) * body
-        contact = 2.0 * body
-        span = d_pass - contact
-        frac = np.where(span > 0, (d_pass - dist) / np.where(span > 0, span, 1.0), 1.0)
-        frac = np.where(dist < d_pass, np.clip(frac, 0.0, 1.0), 0.0)
-        side = np.where(bearing >= 0, -1.0, 1.0)
-        want = bearing + side * frac * HALF_PI
-
         move = hears & ~arrived
-        rows = idx[move]
-        ctx.bb[FOLLOW_SPIN][idx[~move]] = 0
-        heading = steer_clear(ctx, rows, want[move], side[move], FOLLOW_SPIN)
-        v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
-        ctx.set_motion(rows, v * np.cos(heading), v * np.sin(heading))
-        ctx.set_motion(idx[arrived], 0.0, 0.0)
+        out = np.add(hears, status.FAILURE, dtype=np.int8)  # RUNNING if it hears a value, else FAILURE
+        spin = ctx.bb[FOLLOW_SPIN]
+        mv = np.flatnonzero(move)
+        if len(mv) == 0:
+            spin[idx] = 0
+        else:
+            every = len(mv) == len(idx)
+            rows = idx if every else idx[mv]
+            if not every:
+                mask, useful, values = mask[mv], useful[mv], values[mv]
+            ranges = np.asarray(ctx.radio.range[rows], dtype=np.float64)
+            bearings = np.asarray(ctx.radio.bearing[rows], dtype=np.float64)
+            # the target: the nearest of the neighbours heard with the least non-zero value
+            vals = np.where(useful, values, _UNHEARD)
+            nearest = np.where(vals == vals.min(axis=1, keepdims=True), ranges, np.inf).argmin(axis=1)
+            pick = np.arange(len(rows))
+            dist = ranges[pick, nearest]
+            bearing = bearings[pick, nearest]
 
-        out = np.where(hears, status.RUNNING, status.FAILURE).astype(np.int8)
-        out[arrived] = status.SUCCESS
+            body = np.float64(ctx.hardware.body_radius)
+            d_pass = np.float64(p.pass_distance) * body
+            span = d_pass - 2.0 * body  # from the pass distance down to contact
+            frac = np.minimum((d_pass - dist) / span, 1.0) if span > 0 else np.ones(len(rows))
+            frac = np.where(dist < d_pass, frac, 0.0)
+            side = np.where(bearing >= 0, -1.0, 1.0)
+            want = bearing + side * frac * HALF_PI
+
+            if not every:
+                spin[idx[~move]] = 0
+            heading = steer_rows(ctx, rows, want, side, spin, mask, ranges, bearings)
+            v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
+            ctx.set_motion(rows, v * np.cos(heading), v * np.sin(heading))
+        if arrived.any():
+            ctx.set_motion(idx[arrived], 0.0, 0.0)
+            out[arrived] = status.SUCCESS
         return out
 
 
@@ -225,13 +240,20 @@ class MoveAlongForce(Node):
         p = self.params
         fx = ctx.bb["force_x"][idx].astype(np.float64)
         fy = ctx.bb["force_y"][idx].astype(np.float64)
-        still = np.sqrt(fx * fx + fy * fy) < np.float64(p.deadband)
+        gain = np.float64(p.gain)
+        # with no deadband no force is weaker than it (a length is never below 0)
+        still = np.sqrt(fx * fx + fy * fy) < np.float64(p.deadband) if p.deadband > 0 else None
         if p.hold_at_nest:
             hold = np.asarray(ctx.senses.at_nest[idx], dtype=bool) & ~ctx.bb["puller"][idx].astype(bool)
             if p.nest_signal is not None:
-                mask, values = heard_values(ctx, idx, p.nest_signal)
-                hold &= row_count(mask & (values == 1)) <= p.nest_crowd
-            still |= hold
-        gain = np.float64(p.gain)
-        ctx.set_motion(idx, np.where(still, 0.0, gain * fx), np.where(still, 0.0, gain * fy))
-        return np.full(len(idx), status.RUNNING, dtype=np.int8)
+                h = np.flatnonzero(hold)  # only robots that would hold count the crowd at the nest
+                if len(h):
+                    rows = idx[h]
+                    at_nest = neighbours(ctx, rows) & (sent(ctx, rows, p.nest_signal) == 1)
+                    hold[h] = row_count(at_nest) <= p.nest_crowd
+            still = hold if still is None else still | hold
+        if still is None:
+            ctx.set_motion(idx, gain * fx, gain * fy)
+        else:
+            ctx.set_motion(idx, np.where(still, 0.0, gain * fx), np.where(still, 0.0, gain * fy))
+        return constant(status.RUNNING, len(idx))

@@ -9,10 +9,11 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.errors import ScenarioError, SwarmBTError, did_you_mean
+
+from ._util import verdict
 
 
 @register
@@ -46,7 +47,7 @@ class PhaseIs(Node):
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         if self._code is None:
             raise SwarmBTError(f"phase_is at '{self.path}' ticked before setup() resolved its phase")
-        return status.from_bool(ctx.bb["phase"][idx] == self._code)
+        return verdict(ctx.bb["phase"][idx] == self._code)
 
 
 @register
@@ -68,4 +69,4 @@ class StepsInPhaseAtLeast(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         since = ctx.bb["phase_since"][idx].astype(np.int64)
-        return status.from_bool(np.int64(ctx.step) - since >= self.params.steps)
+        return verdict(np.int64(ctx.step) - since >= self.params.steps)

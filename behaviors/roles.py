@@ -18,7 +18,7 @@ from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.errors import ScenarioError
 
-from ._util import heard_values, require_role, row_count
+from ._util import constant, neighbours, require_role, row_count, sent, verdict
 
 
 @register
@@ -41,7 +41,7 @@ class RoleIs(Node):
         require_role(world, self.params.role, "role")
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.bb["role"][idx] == ctx.role_code(self.params.role))
+        return verdict(ctx.bb["role"][idx] == ctx.role_code(self.params.role))
 
 
 @register
@@ -75,15 +75,16 @@ class HearsRole(Node):
 
     def count(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         """How many neighbours with the role each robot of ``idx`` heard this step."""
-        mask, roles = heard_values(ctx, idx, "role")
-        return row_count(mask & (roles == ctx.role_code(self.params.role)))
+        return row_count(neighbours(ctx, idx) & (sent(ctx, idx, "role") == ctx.role_code(self.params.role)))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        p = self.params
         count = self.count(ctx, idx)
-        ok = count >= self.params.at_least
-        if self.params.at_most is not None:
-            ok &= count <= self.params.at_most
-        return status.from_bool(ok)
+        if p.at_most is None:
+            return verdict(count >= p.at_least)
+        if p.at_least == 0:
+            return verdict(count <= p.at_most)
+        return verdict((count >= p.at_least) & (count <= p.at_most))
 
 
 @register
@@ -107,7 +108,7 @@ class SetRole(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         ctx.bb["role"][idx] = ctx.role_code(self.params.role)
-        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+        return constant(status.SUCCESS, len(idx))
 
 
 @register
@@ -121,4 +122,4 @@ class IsPuller(Node):
         pass
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.bb["puller"][idx].astype(bool))
+        return verdict(ctx.bb["puller"][idx].astype(bool, copy=False))

@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, register
+
+from ._util import verdict
 
 
 @register
@@ -24,7 +25,7 @@ class AtNest(Node):
         pass
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.senses.at_nest[idx])
+        return verdict(ctx.senses.at_nest[idx])
 
 
 @register
@@ -38,7 +39,7 @@ class AtFood(Node):
         pass
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.senses.at_food[idx])
+        return verdict(ctx.senses.at_food[idx])
 
 
 @register
@@ -52,4 +53,4 @@ class ObstacleAhead(Node):
         pass
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.senses.obstacle_ahead[idx])
+        return verdict(ctx.senses.obstacle_ahead[idx])

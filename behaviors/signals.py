@@ -15,7 +15,7 @@ from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 
-from ._util import heard_values, require_signal
+from ._util import constant, neighbours, require_signal, sent, verdict
 
 
 @register
@@ -39,7 +39,7 @@ class SignalNonzero(Node):
         require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.bb[self.params.signal][idx] != 0)
+        return verdict(ctx.bb[self.params.signal][idx] != 0)
 
 
 @register
@@ -61,11 +61,15 @@ class SignalZeroFor(Node):
 
     params: Params
 
+    @property
+    def _counter(self) -> str:
+        return f"{self.params.signal}.zero_for"
+
     def setup(self, world: WorldInfo) -> None:
         require_signal(world, self.params.signal, "signal", ("gradient",))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return status.from_bool(ctx.bb[f"{self.params.signal}.zero_for"][idx] >= self.params.steps)
+        return verdict(ctx.bb[self._counter][idx] >= self.params.steps)
 
 
 @register
@@ -89,8 +93,7 @@ class HearsSignal(Node):
         require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        mask, values = heard_values(ctx, idx, self.params.signal)
-        return status.from_bool((mask & (values != 0)).any(axis=1))
+        return verdict((neighbours(ctx, idx) & (sent(ctx, idx, self.params.signal) != 0)).any(axis=1))
 
 
 @register
@@ -115,4 +118,4 @@ class EmitFlood(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         ctx.bb[self.params.signal][idx] = True
-        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+        return constant(status.SUCCESS, len(idx))

@@ -26,7 +26,7 @@ from typer.core import TyperGroup
 from swarmbt import __version__
 from swarmbt.errors import MissingExtraError, ResultsError, ScenarioError, SwarmBTError
 
-from . import behaviors, experiments, output, pictures, run, scenario
+from . import behaviors, bench, experiments, output, pictures, run, scenario
 from .options import DEBUG_KEY, DebugOpt
 
 BAD_INPUT: tuple[type[SwarmBTError], ...] = (ScenarioError, ResultsError, MissingExtraError)
@@ -103,6 +103,7 @@ app.command("animate")(pictures.animate)
 app.command("sweep")(experiments.sweep)
 app.command("report")(experiments.report)
 app.command("reproduce")(experiments.reproduce)
+app.command("bench")(bench.bench)
 
 
 def main() -> None:

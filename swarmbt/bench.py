@@ -6,24 +6,38 @@ Two families of figures:
   broadcast) for 1 × 20, 100 × 20 and 1 × 1000 robots, next to its floor: the time spent inside
   pymunk's own ``Space.step`` for the same bodies in the same run. The trees are a one-node random
   walk, so decide costs little; ``ratio`` = step / floor.
-* **executors** -- ticks of the paper's trees (the shipped ``gradient``, ``sweeper`` and ``adaptive``
-  phase trees) by the batched executor and by the py_trees executor on the same states, same run:
-  ``executor_speedup_1x20`` and ``executor_speedup_100x20`` (contract keys).
+* **executors** -- ticks of the paper's trees (every phase tree of the shipped ``gradient``,
+  ``sweeper`` and ``adaptive`` scenarios) for every robot, by the batched executor and by the
+  py_trees executor, on the same states in the same run (:func:`executor_tree`):
+  ``executor_speedup_1x20`` and ``executor_speedup_100x20`` (contract keys) are total py_trees time
+  over total batched time.
 
-Nothing here is asserted by the test suite: benchmarks report, they do not pass or fail.
+:func:`run_all` gathers both into the one JSON document that ``swarmbt bench --json`` prints and
+``benchmarks/run_bench.py`` keeps; :class:`Settings` says how much is measured (:data:`FULL`,
+:data:`QUICK`). Nothing here is asserted by the test suite: benchmarks report, they do not pass or
+fail.
 """
 
 from __future__ import annotations
 
+import datetime
 import platform
 import time
-from collections.abc import Callable
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from swarmbt.bt import status
-from swarmbt.bt.context import KeySpec, TickContext
+from swarmbt.bt.context import Blackboard, KeySpec, TickContext
+from swarmbt.bt.runner import ExecutorKind, TreeRunner, build_runner
+from swarmbt.errors import SwarmBTError
+from swarmbt.scenario.checks import LIBRARY_DIR
+from swarmbt.scenario.loader import LoadedScenario, load_scenario
 from swarmbt.scenario.model import Scenario
 from swarmbt.sim import Simulation
 
@@ -103,3 +117,246 @@ def run_world_benchmarks(steps: int = 100) -> dict[str, Any]:
     for worlds, robots, n in ((1, 20, steps * 5), (100, 20, steps), (1, 1000, max(steps // 5, 10))):
         out[f"world_step_{worlds}x{robots}"] = world_step(worlds, robots, steps=n)
     return out
+
+
+
+# -- executors -------------------------------------------------------------------------------------
+
+PAPER_SCENARIOS: tuple[str, ...] = ("gradient.yaml", "sweeper.yaml", "adaptive.yaml")
+"""The paper's three algorithms; their phase trees are what the executor figures tick."""
+
+CHECKPOINTS: tuple[int, ...] = (50, 100, 200, 300)
+"""Steps after which the trees are ticked: the gradient algorithm's beacon field grows from the
+nest over the first few hundred steps, so early checkpoints see many walkers, later ones few."""
+
+
+@dataclass(frozen=True)
+class TreeCase:
+    """One of the paper's phase trees, and the scenario and phase whose states it is ticked on."""
+
+    tree: str
+    scenario: LoadedScenario
+    phase: str
+
+
+def scenarios_dir() -> Path:
+    """The installed ``swarmbt.scenarios`` folder (the shipped scenario files)."""
+    folder = resources.files("swarmbt.scenarios")
+    if not isinstance(folder, Path):
+        raise SwarmBTError(f"swarmbt.scenarios is not installed as plain files ({folder!r})")
+    return folder
+
+
+def paper_tree_cases(
+    folder: Path | None = None, *, robots: int | None = None, library_dir: Path | None = LIBRARY_DIR
+) -> list[TreeCase]:
+    """Every phase tree of the paper's scenarios, once each, in the order the scenarios name them.
+
+    A tree is ticked on states of the first scenario and phase that run it. Each case's scenario
+    starts in that phase (``phases.initial`` overridden), so that the warm-up leaves the robots in
+    the states that tree really meets -- beacons and walkers, a sweeping line -- rather than in the
+    states of an earlier phase. ``robots`` overrides ``swarm.robots``.
+    """
+    folder = scenarios_dir() if folder is None else folder
+    sized = [] if robots is None else [f"swarm.robots={robots}"]
+    cases: list[TreeCase] = []
+    seen: set[str] = set()
+    with warnings.catch_warnings():
+        # starting in a later phase leaves the earlier ones unreachable: true, and beside the point
+        warnings.simplefilter("ignore")
+        for name in PAPER_SCENARIOS:
+            base = load_scenario(folder / name, sized, library_dir=library_dir)
+            for phase, spec in base.model.phases.phases.items():
+                if spec.tree in seen:
+                    continue
+                seen.add(spec.tree)
+                loaded = load_scenario(folder / name, [*sized, f"phases.initial={phase}"], library_dir=library_dir)
+                cases.append(TreeCase(spec.tree, loaded, phase))
+    return cases
+
+
+def _snapshot(bb: Blackboard) -> dict[str, np.ndarray]:
+    return {key: bb[key].copy() for key in bb}
+
+
+def _restore(bb: Blackboard, saved: dict[str, np.ndarray]) -> None:
+    for key, col in saved.items():
+        bb[key][:] = col
+
+
+def _state_bytes(bb: Blackboard) -> bytes:
+    return b"".join(bb[key].tobytes() for key in sorted(bb))
+
+
+def _time_ticks(
+    runner: TreeRunner, ctx: TickContext, idx: np.ndarray, saved: dict[str, np.ndarray], ticks: int
+) -> tuple[list[float], list[bytes]]:
+    """Seconds per tick, each from the saved blackboard; and what each tick returned and left behind.
+
+    One untimed tick first: the py_trees executor builds each robot's tree on its first tick.
+    """
+    _restore(ctx.bb, saved)
+    runner.tick(ctx, idx)
+    seconds: list[float] = []
+    seen: list[bytes] = []
+    clock = time.perf_counter
+    for _ in range(ticks):
+        _restore(ctx.bb, saved)
+        t0 = clock()
+        out = runner.tick(ctx, idx)
+        seconds.append(clock() - t0)
+        seen.append(out.tobytes() + _state_bytes(ctx.bb))
+    return seconds, seen
+
+
+def executor_tree(
+    case: TreeCase,
+    worlds: int,
+    *,
+    checkpoints: Sequence[int] = CHECKPOINTS,
+    ticks_batched: int = 100,
+    ticks_py_trees: int = 10,
+) -> dict[str, Any]:
+    """Milliseconds per tick of ``case.tree`` for every robot of ``worlds`` worlds, on each executor.
+
+    A batched :class:`~swarmbt.sim.Simulation` (seeds 0, 1, …) steps to each checkpoint; there a
+    fresh runner of each executor, built for the same rows, ticks the tree for every robot on the
+    simulation's last :class:`TickContext`, every tick from the same saved blackboard, so that both
+    executors do exactly the same work. The figure per checkpoint is the median tick; the tree's
+    figure is the mean over checkpoints. The executors' statuses and blackboards are compared tick
+    by tick: a difference raises :class:`SwarmBTError`, since the times would not compare like with
+    like.
+    """
+    loaded = case.scenario
+    model = loaded.model
+    spec = loaded.trees[case.tree]
+    sim = Simulation(model, loaded.trees, list(range(worlds)), steps=10**9)
+    idx = np.arange(sim.rows, dtype=np.intp)
+    common = min(ticks_batched, ticks_py_trees)
+    points: list[dict[str, Any]] = []
+    for point in sorted(set(checkpoints)):
+        while sim.step_count < point:
+            sim.step()
+        ctx = sim.last_ctx
+        if ctx is None:
+            raise SwarmBTError("the executor benchmark needs checkpoints after at least one step")
+        saved = _snapshot(sim.bb)
+        ms: dict[str, float] = {}
+        seen: dict[str, list[bytes]] = {}
+        runs: tuple[tuple[ExecutorKind, int], ...] = (("batched", ticks_batched), ("py_trees", ticks_py_trees))
+        for kind, ticks in runs:
+            runner = build_runner(kind, spec, rows=sim.rows, tree_name=case.tree, world=sim.world_info)
+            seconds, seen[kind] = _time_ticks(runner, ctx, idx, saved, ticks)
+            ms[kind] = 1e3 * float(np.median(seconds))
+        _restore(sim.bb, saved)
+        if seen["batched"][:common] != seen["py_trees"][:common]:
+            raise SwarmBTError(
+                f"the executors disagree on tree '{case.tree}' after step {point}: the benchmark is void"
+            )
+        roles = np.bincount(saved["role"].astype(np.intp), minlength=len(model.swarm.roles))
+        points.append(
+            {
+                "step": point,
+                "roles": dict(zip(model.swarm.roles, (int(c) for c in roles), strict=False)),
+                "batched_ms": ms["batched"],
+                "py_trees_ms": ms["py_trees"],
+            }
+        )
+    b_ms = float(np.mean([p["batched_ms"] for p in points]))
+    p_ms = float(np.mean([p["py_trees_ms"] for p in points]))
+    return {
+        "scenario": model.name,
+        "phase": case.phase,
+        "worlds": worlds,
+        "robots": sim.n,
+        "ticks_batched": ticks_batched,
+        "ticks_py_trees": ticks_py_trees,
+        "batched_ms": b_ms,
+        "py_trees_ms": p_ms,
+        "speedup": p_ms / b_ms,
+        "checkpoints": points,
+    }
+
+
+def executor_batch(cases: Sequence[TreeCase], worlds: int, **options: Any) -> dict[str, Any]:
+    """:func:`executor_tree` for every case; ``speedup`` = total py_trees ms / total batched ms."""
+    trees = {case.tree: executor_tree(case, worlds, **options) for case in cases}
+    b_ms = sum(t["batched_ms"] for t in trees.values())
+    p_ms = sum(t["py_trees_ms"] for t in trees.values())
+    return {
+        "worlds": worlds,
+        "robots": next(iter(trees.values()))["robots"] if trees else 0,
+        "batched_ms": b_ms,
+        "py_trees_ms": p_ms,
+        "speedup": p_ms / b_ms if b_ms > 0 else 0.0,
+        "trees": trees,
+    }
+
+
+# -- everything --------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How much ``run_all`` measures: sizes, checkpoints and repetitions."""
+
+    worlds: int = 100  # worlds of the large batch (the ``100x20`` figures)
+    robots: int = 20  # robots per world (the ``…x20`` figures)
+    crowd: int = 1000  # robots of the one crowded world (``world_step_1x1000``)
+    world_steps: int = 100  # timed steps of the world-step figures at 100 × 20 (more when smaller)
+    checkpoints: tuple[int, ...] = CHECKPOINTS
+    ticks_small: tuple[int, int] = (200, 30)  # (batched, py_trees) ticks per checkpoint at 1 world
+    ticks_large: tuple[int, int] = (30, 3)  # (batched, py_trees) ticks per checkpoint, large batch
+
+
+FULL = Settings()
+QUICK = Settings(world_steps=20, checkpoints=(50, 150), ticks_small=(50, 10), ticks_large=(10, 1))
+
+
+def run_all(
+    quick: bool = False,
+    *,
+    settings: Settings | None = None,
+    folder: Path | None = None,
+    library_dir: Path | None = LIBRARY_DIR,
+) -> dict[str, Any]:
+    """Every figure of ``swarmbt bench`` as one JSON-able document.
+
+    ``settings`` (default :data:`FULL`, or :data:`QUICK` with ``quick``) sets what is measured;
+    ``folder`` and ``library_dir`` where the paper's scenarios and the tree library are read from
+    (default: the installed ones).
+    The contract keys keep their names whatever the sizes: ``executor_speedup_1x20`` is one world,
+    ``executor_speedup_100x20`` the large batch, and ``sizes`` records the sizes really measured.
+    """
+    s = settings if settings is not None else (QUICK if quick else FULL)
+    cases = paper_tree_cases(folder, robots=s.robots, library_dir=library_dir)
+    small = executor_batch(
+        cases, 1, checkpoints=s.checkpoints, ticks_batched=s.ticks_small[0], ticks_py_trees=s.ticks_small[1]
+    )
+    large = executor_batch(
+        cases, s.worlds, checkpoints=s.checkpoints, ticks_batched=s.ticks_large[0], ticks_py_trees=s.ticks_large[1]
+    )
+    steps = s.world_steps
+    world = {
+        "1x20": world_step(1, s.robots, steps=steps * 5),
+        "100x20": world_step(s.worlds, s.robots, steps=steps),
+        "1x1000": world_step(1, s.crowd, steps=max(steps // 5, 10)),
+    }
+    from swarmbt import __version__
+
+    return {
+        "swarmbt": __version__,
+        "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+        "quick": quick,
+        "machine": machine(),
+        "sizes": {
+            "1x20": {"worlds": 1, "robots": s.robots},
+            "100x20": {"worlds": s.worlds, "robots": s.robots},
+            "1x1000": {"worlds": 1, "robots": s.crowd},
+        },
+        "executor_speedup_1x20": small["speedup"],
+        "executor_speedup_100x20": large["speedup"],
+        "world_step_ratio_100x20": world["100x20"]["ratio"],
+        "executor": {"1x20": small, "100x20": large},
+        "world_step": world,
+    }

@@ -1,0 +1,148 @@
+"""``swarmbt bench``: how fast this machine steps worlds and ticks the paper's trees."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Annotated, Any
+
+import typer
+from rich.table import Table
+from rich.text import Text
+
+from swarmbt import bench as measure
+
+from . import output
+from .options import DebugOpt, JsonOpt
+
+QuickOpt = Annotated[
+    bool,
+    typer.Option("--quick", help="Fewer checkpoints, ticks and steps: rougher figures in a fraction of the time."),
+]
+WorldsOpt = Annotated[
+    int,
+    typer.Option("--worlds", help="Worlds in the large batch (the 100x20 figures).", min=1),
+]
+RobotsOpt = Annotated[
+    int,
+    typer.Option("--robots", help="Robots per world (the …x20 figures).", min=3),
+]
+CrowdOpt = Annotated[
+    int,
+    typer.Option("--crowd", help="Robots of the one crowded world (the 1x1000 world step).", min=3),
+]
+
+EXECUTOR_TARGETS = {"1x20": 15.0, "100x20": 200.0}
+WORLD_STEP_TARGET = 2.0  # whole step / pymunk floor at 100 × 20
+
+
+def _settings(quick: bool, worlds: int, robots: int, crowd: int) -> measure.Settings:
+    base = measure.QUICK if quick else measure.FULL
+    return dataclasses.replace(base, worlds=worlds, robots=robots, crowd=crowd)
+
+
+def _size(doc: dict[str, Any], label: str) -> str:
+    s = doc["sizes"][label]
+    return f"{s['worlds']} × {s['robots']}"
+
+
+def _verdict(value: float | None, target: float, *, at_most: bool = False) -> Text:
+    if value is None:
+        return Text("—", style="dim")
+    ok = value <= target if at_most else value >= target
+    return Text("meets target" if ok else "misses target", style="green" if ok else "red")
+
+
+def _executor_table(doc: dict[str, Any]) -> Table:
+    table = Table(title="executors: ms per tick of every robot (batched vs py_trees)")
+    table.add_column("tree", style="bold cyan", no_wrap=True)
+    for label in ("1x20", "100x20"):
+        size = _size(doc, label)
+        table.add_column(f"{size} batched", justify="right")
+        table.add_column(f"{size} py_trees", justify="right")
+        table.add_column(f"{size} speedup", justify="right", style="bold")
+    small, large = doc["executor"]["1x20"], doc["executor"]["100x20"]
+    for tree, s in small["trees"].items():
+        big = large["trees"][tree]
+        table.add_row(
+            tree,
+            f"{s['batched_ms']:.3f}", f"{s['py_trees_ms']:.2f}", f"{s['speedup']:.1f}×",
+            f"{big['batched_ms']:.3f}", f"{big['py_trees_ms']:.1f}", f"{big['speedup']:.1f}×",
+        )
+    table.add_row(
+        Text("all (total)", style="bold"),
+        f"{small['batched_ms']:.3f}", f"{small['py_trees_ms']:.2f}", f"{small['speedup']:.1f}×",
+        f"{large['batched_ms']:.3f}", f"{large['py_trees_ms']:.1f}", f"{large['speedup']:.1f}×",
+    )
+    return table
+
+
+def _world_table(doc: dict[str, Any]) -> Table:
+    table = Table(title="world step: ms per step, next to pymunk's own step (the floor)")
+    table.add_column("batch", style="bold cyan", no_wrap=True)
+    table.add_column("step ms", justify="right")
+    table.add_column("floor ms", justify="right")
+    table.add_column("step / floor", justify="right", style="bold")
+    for label, w in doc["world_step"].items():
+        ratio = w["ratio"]
+        table.add_row(_size(doc, label), f"{w['step_ms']:.3f}", f"{w['floor_ms']:.3f}",
+                      "—" if ratio is None else f"{ratio:.2f}")
+    return table
+
+
+def _summary(doc: dict[str, Any]) -> Table:
+    table = Table(title="contract figures", show_header=True)
+    table.add_column("key", style="bold")
+    table.add_column("measured", justify="right")
+    table.add_column("target", justify="right")
+    table.add_column("")
+    for label, target in EXECUTOR_TARGETS.items():
+        key = f"executor_speedup_{label}"
+        table.add_row(key, f"{doc[key]:.1f}×", f"≥ {target:.0f}×", _verdict(doc[key], target))
+    ratio = doc["world_step_ratio_100x20"]
+    table.add_row(
+        "world_step_ratio_100x20",
+        "—" if ratio is None else f"{ratio:.2f}",
+        f"≤ {WORLD_STEP_TARGET:.0f}",
+        _verdict(ratio, WORLD_STEP_TARGET, at_most=True),
+    )
+    return table
+
+
+def bench(
+    as_json: JsonOpt = False,
+    quick: QuickOpt = False,
+    worlds: WorldsOpt = 100,
+    robots: RobotsOpt = 20,
+    crowd: CrowdOpt = 1000,
+    debug: DebugOpt = False,
+) -> None:
+    """Measure this machine: world steps, and the paper's trees on both executors.
+
+    Ticks every phase tree of the gradient, sweeper and adaptive scenarios for every robot, on
+    states reached after 50 to 300 steps, with the batched executor and with the py_trees executor
+    (same states, same run); and times whole world steps for 1 × 20, 100 × 20 and 1 × 1000 robots
+    next to pymunk's own step. `executor_speedup_1x20` and `executor_speedup_100x20` are total
+    py_trees time over total batched time. The full run takes a minute or two; `--quick` a few
+    seconds' worth of rougher figures. The contract keys keep their names whatever `--worlds`,
+    `--robots` or `--crowd` say; `sizes` in the JSON records what was measured.
+
+    Example: `swarmbt bench --json > bench.json`
+    """
+    settings = _settings(quick, worlds, robots, crowd)
+    if as_json:
+        output.print_json(measure.run_all(quick, settings=settings))
+        return
+    with output.err().status("measuring (world steps and both executors) …"):
+        doc = measure.run_all(quick, settings=settings)
+    console = output.out()
+    m = doc["machine"]
+    console.print(
+        Text(
+            f"swarmbt {doc['swarmbt']} · Python {m['python']} · numpy {m['numpy']} · {m['cpus']} CPUs · "
+            f"{m['platform']}{' · quick' if doc['quick'] else ''}",
+            style="dim",
+        )
+    )
+    console.print(_executor_table(doc))
+    console.print(_world_table(doc))
+    console.print(_summary(doc))
