@@ -167,3 +167,42 @@ def test_garbage_in_the_metrics_changes_nothing_the_robots_do(monkeypatch) -> No
     monkeypatch.setattr(metrics.Metrics, "observe_food", scribble)
     dirty = run_seeds(_load("adaptive").model, _load("adaptive").trees, [4, 5], steps=400)
     assert [r.state_digest for r in clean] == [r.state_digest for r in dirty]
+
+
+def test_walkers_become_beacons_only_hearing_one_or_two_beacons_or_none_at_the_nest_or_food() -> None:
+    sim = _sim("gradient", [6, 7], "world.food.distance=1.0")
+    beacon = sim.scenario.swarm.roles.index("beacon")
+    for _ in range(300):
+        before = sim.bb["role"].copy()
+        sent = sim.messages["role"].copy()
+        sim.step()
+        ctx = sim.last_ctx
+        assert ctx is not None
+        heard = (ctx.radio.heard & (sent[ctx.radio.world_of] == beacon)).sum(1)
+        joined = (before != beacon) & (sim.bb["role"] == beacon)
+        ok = ((heard >= 1) & (heard <= 2)) | ((heard == 0) & ctx.senses.at_nest) | ctx.senses.at_food
+        assert ok[joined].all()
+
+
+def test_sweeper_forages_by_gradient_while_food_is_heard_and_sweeps_again_when_it_fades() -> None:
+    sim = _sim("sweeper", [0], "world.food.distance=1.0", "stop.after_found=null")
+    walker = sim.scenario.swarm.roles.index("walker")
+    t = _run_until(sim, lambda s: bool(s.metrics.time_found[0] >= 0), 8000)
+    for _ in range(300):
+        sim.step()
+    # the food gradient reached the line: some robots turned walker and carry food home
+    assert (sim.bb["food_gradient"] > 0).sum() >= 5
+    assert (sim.bb["role"] == walker).any()
+    assert sim.bb["delivered"].sum() > 0
+    # the food disappears (the world changes; no robot is told): its gradient fades, every robot
+    # goes back to the line as a beacon, and the line moves again
+    sim.food[:] = 1000.0
+    for _ in range(150):
+        sim.step()
+    assert not sim.bb["food_gradient"].any()
+    assert (sim.bb["role"] != walker).all()
+    before = sim.pos.copy()
+    for _ in range(100):
+        sim.step()
+    assert np.hypot(*(sim.pos - before)[0].T).max() > 0.05
+    assert t > 0
