@@ -35,6 +35,15 @@ from swarmbt.bt.node import Node, NodeParams, register
 from ._util import neighbours, relative_links, sent, spring_sums
 
 
+def _all_rows(idx: IndexArray, rows: int) -> bool:
+    """Whether ``idx`` is every row in order, so that the radio's arrays can be read in place.
+
+    The batched executor often ticks the spring for all rows at once (no robot following the food
+    gradient); the node only reads the ranges and offsets, so three (rows, n) copies are spared.
+    """
+    return len(idx) == rows and (rows == 0 or (int(idx[0]) == 0 and bool((np.diff(idx) == 1).all())))
+
+
 @register
 class LineSpring(Node):
     """Add the spring a·r/r_c − b·r̂ from the ``nearest`` neighbours heard (all if none); SUCCESS.
@@ -67,7 +76,8 @@ class LineSpring(Node):
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
         mask = neighbours(ctx, idx)
-        r = np.asarray(ctx.radio.range[idx], dtype=np.float64)
+        every = _all_rows(idx, len(ctx.radio.range))
+        r = np.asarray(ctx.radio.range if every else ctx.radio.range[idx], dtype=np.float64)
         mask &= r > 0  # a neighbour at zero range has no direction
         blockers = mask.copy()
         if p.pullers_apart:
@@ -79,8 +89,8 @@ class LineSpring(Node):
             ranked = np.sort(np.where(mask, r, np.inf), axis=1)
             kth = ranked[:, p.nearest - 1 : p.nearest]
             mask &= r <= kth
-        rx = np.asarray(ctx.radio.rel_x[idx], dtype=np.float64)
-        ry = np.asarray(ctx.radio.rel_y[idx], dtype=np.float64)
+        rx = np.asarray(ctx.radio.rel_x if every else ctx.radio.rel_x[idx], dtype=np.float64)
+        ry = np.asarray(ctx.radio.rel_y if every else ctx.radio.rel_y[idx], dtype=np.float64)
         if p.relative:
             # j is blocked when some heard k is nearer than j both to the robot and to j.
             mask = relative_links(mask, blockers, r, rx, ry)

@@ -162,7 +162,10 @@ class Simulation:
         self.signals.update(self.bb, senses, radio, active_rows)
         # 4. decide
         for key in ("cmd_x", "cmd_y", "force_x", "force_y"):
-            self.bb[key][active_rows] = 0.0
+            if full:
+                self.bb[key].fill(0.0)
+            else:
+                self.bb[key][active_rows] = 0.0
         ctx = TickContext(
             step=t, n=self.n, seeds=self.seeds, world_of=self.world_of, local=self.local, bb=self.bb,
             senses=senses, radio=radio, hardware=sw, roles=sw.roles, signals=self.world_info.signals,
@@ -178,10 +181,17 @@ class Simulation:
         # 6. act
         heading, speed = unicycle(self.bb["cmd_x"], self.bb["cmd_y"], self.heading.reshape(-1),
                                   max_speed=sw.max_speed, max_turn=sw.max_turn)
-        self.heading = np.where(active_rows, heading, self.heading.reshape(-1)).reshape(self.worlds, self.n)
+        if full:
+            self.heading = heading.reshape(self.worlds, self.n)
+        else:
+            self.heading = np.where(active_rows, heading, self.heading.reshape(-1)).reshape(self.worlds, self.n)
         speed = speed.reshape(self.worlds, self.n)
-        speed[act] = governor(speed[act], self.heading[act], pos_a, pairs, body_radius=sw.body_radius,
-                              arena_radius=self.scenario.world.arena_radius, max_speed=sw.max_speed)
+        limits = {"body_radius": sw.body_radius, "arena_radius": self.scenario.world.arena_radius,
+                  "max_speed": sw.max_speed}
+        if full:
+            speed = governor(speed, self.heading, pos_a, pairs, **limits)
+        else:
+            speed[act] = governor(speed[act], self.heading[act], pos_a, pairs, **limits)
         vel = np.stack([speed * np.cos(self.heading), speed * np.sin(self.heading)], axis=2)
         self.physics.step(vel, self.active, self.pos)
         # 7. broadcast

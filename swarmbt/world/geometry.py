@@ -29,18 +29,199 @@ class Pairwise:
     that proximity sensing and the motion governor look at."""
 
 
+class _LazyPairwise(Pairwise):
+    """A :class:`Pairwise` whose distance and offset arrays are computed on first read.
+
+    Only the squared distances are needed whole every step (who hears whom, see :func:`within`).
+    The distances themselves are read whole only by trees that use the radio's range. The
+    world-frame offsets ``dx``/``dy`` and the receiver-frame ``rel_x``/``rel_y`` are read whole
+    only by trees that steer by their neighbours' positions; the proximity sensor and the motion
+    governor need them at the few near pairs only (:func:`offset_at`, :func:`rel_x_at`). Deferring
+    them leaves several (worlds, n, n) passes undone on steps where nothing asks. They are
+    ordinary attributes to every reader and may be assigned.
+    """
+
+    def __init__(
+        self,
+        dist2: NDArray[np.float64],
+        x: NDArray[np.float64],
+        y: NDArray[np.float64],
+        cos: NDArray[np.float64],
+        sin: NDArray[np.float64],
+        near_range: float,
+        near: tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]],
+    ) -> None:
+        self.dist2 = dist2  # squared distances: the distances are their square roots, when read
+        self._dist: NDArray[np.float64] | None = None
+        self.x = x  # (worlds, n) positions
+        self.y = y
+        self.cos = cos  # (worlds, n, 1): cosine and sine of each receiver's heading
+        self.sin = sin
+        self._dx: NDArray[np.float64] | None = None
+        self._dy: NDArray[np.float64] | None = None
+        self._rel_x: NDArray[np.float64] | None = None
+        self._rel_y: NDArray[np.float64] | None = None
+        self.near_range = near_range
+        self.near = near
+
+    @property
+    def dist(self) -> NDArray[np.float64]:
+        if self._dist is None:
+            self._dist = np.sqrt(self.dist2)
+        return self._dist
+
+    @dist.setter
+    def dist(self, value: NDArray[np.float64]) -> None:
+        self._dist = value
+
+    @property
+    def dx(self) -> NDArray[np.float64]:
+        if self._dx is None:
+            self._dx = np.subtract(self.x[:, None, :], self.x[:, :, None])
+        return self._dx
+
+    @dx.setter
+    def dx(self, value: NDArray[np.float64]) -> None:
+        self._dx = value
+
+    @property
+    def dy(self) -> NDArray[np.float64]:
+        if self._dy is None:
+            self._dy = np.subtract(self.y[:, None, :], self.y[:, :, None])
+        return self._dy
+
+    @dy.setter
+    def dy(self, value: NDArray[np.float64]) -> None:
+        self._dy = value
+
+    @property
+    def rel_x(self) -> NDArray[np.float64]:
+        if self._rel_x is None:
+            # c * dx + s * dy, with the second product added into the first in place
+            rel_x = np.multiply(self.cos, self.dx)
+            rel_x += np.multiply(self.sin, self.dy)
+            self._rel_x = rel_x
+        return self._rel_x
+
+    @rel_x.setter
+    def rel_x(self, value: NDArray[np.float64]) -> None:
+        self._rel_x = value
+
+    @property
+    def rel_y(self) -> NDArray[np.float64]:
+        if self._rel_y is None:
+            rel_y = np.multiply(self.cos, self.dy)  # c * dy - s * dx
+            rel_y -= np.multiply(self.sin, self.dx)
+            self._rel_y = rel_y
+        return self._rel_y
+
+    @rel_y.setter
+    def rel_y(self, value: NDArray[np.float64]) -> None:
+        self._rel_y = value
+
+
+def _sqrt_at_most(r: float) -> float:
+    """The largest float ``t`` with ``sqrt(t) <= r``: then ``sqrt(d2) <= r`` exactly when ``d2 <= t``.
+
+    IEEE square roots are correctly rounded and so monotone, which makes the comparison on squares
+    give the same answer, bit for bit, as the comparison on distances, without the square roots.
+    """
+    t = np.float64(r) * np.float64(r)
+    if not np.isfinite(t):
+        return float(t)
+    while (up := np.nextafter(t, np.inf)) != t and np.sqrt(up) <= r:
+        t = up
+    while t > 0 and np.sqrt(t) > r:
+        t = np.nextafter(t, -np.inf)
+    return float(t)
+
+
+def _sqrt_at_least(r: float) -> float:
+    """The smallest float ``t`` with ``sqrt(t) >= r``: then ``sqrt(d2) < r`` exactly when ``d2 < t``."""
+    t = np.float64(r) * np.float64(r)
+    if not np.isfinite(t) or r <= 0:
+        return float(t)
+    while (down := np.nextafter(t, -np.inf)) != t and np.sqrt(down) >= r:
+        t = down
+    while np.sqrt(t) < r:
+        t = np.nextafter(t, np.inf)
+    return float(t)
+
+
+def within(pairs: Pairwise, r: float) -> NDArray[np.bool_]:
+    """``pairs.dist <= r``, from the squared distances when the distances are not there yet."""
+    if isinstance(pairs, _LazyPairwise) and pairs._dist is None:
+        return pairs.dist2 <= _sqrt_at_most(r)
+    return pairs.dist <= r
+
+
+def dist_at(pairs: Pairwise, w: NDArray[np.intp], i: NDArray[np.intp], j: NDArray[np.intp]) -> NDArray[np.float64]:
+    """``pairs.dist[w, i, j]``, without computing the whole array when it is not there yet."""
+    if isinstance(pairs, _LazyPairwise) and pairs._dist is None:
+        out: NDArray[np.float64] = np.sqrt(pairs.dist2[w, i, j])
+        return out
+    return pairs.dist[w, i, j]
+
+
+def heading_cos_sin(pairs: Pairwise, heading: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(cos(heading), sin(heading))`` for the headings ``pairs`` was computed from, reusing its own."""
+    if isinstance(pairs, _LazyPairwise) and pairs.cos.shape[:2] == heading.shape:
+        return pairs.cos[:, :, 0], pairs.sin[:, :, 0]
+    return np.cos(heading), np.sin(heading)
+
+
+def offset_at(
+    pairs: Pairwise, w: NDArray[np.intp], i: NDArray[np.intp], j: NDArray[np.intp]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(pairs.dx[w, i, j], pairs.dy[w, i, j])``, without computing whole arrays not there yet.
+
+    The same subtractions as the whole arrays, so the same values bit for bit.
+    """
+    if isinstance(pairs, _LazyPairwise):
+        dx = pairs._dx[w, i, j] if pairs._dx is not None else pairs.x[w, j] - pairs.x[w, i]
+        dy = pairs._dy[w, i, j] if pairs._dy is not None else pairs.y[w, j] - pairs.y[w, i]
+        return dx, dy
+    return pairs.dx[w, i, j], pairs.dy[w, i, j]
+
+
+def rel_x_at(
+    pairs: Pairwise, w: NDArray[np.intp], i: NDArray[np.intp], j: NDArray[np.intp]
+) -> NDArray[np.float64]:
+    """``pairs.rel_x[w, i, j]``, without computing the whole array when it is not there yet.
+
+    The same products and sum as the whole array, so the same values bit for bit.
+    """
+    if isinstance(pairs, _LazyPairwise) and pairs._rel_x is None:
+        dx, dy = offset_at(pairs, w, i, j)
+        out: NDArray[np.float64] = pairs.cos[w, i, 0] * dx + pairs.sin[w, i, 0] * dy
+        return out
+    return pairs.rel_x[w, i, j]
+
+
 def pairwise(pos: NDArray[np.float64], heading: NDArray[np.float64], near_range: float = 0.0) -> Pairwise:
-    """Distances and receiver-frame offsets for positions (W, n, 2) and headings (W, n)."""
-    dx = pos[:, None, :, 0] - pos[:, :, None, 0]
-    dy = pos[:, None, :, 1] - pos[:, :, None, 1]
-    c = np.cos(heading)[:, :, None]
-    s = np.sin(heading)[:, :, None]
-    rel_x = c * dx + s * dy
-    rel_y = c * dy - s * dx
-    dist = np.sqrt(dx * dx + dy * dy)
+    """Distances for positions (W, n, 2) and headings (W, n); offsets when first read.
+
+    This runs every step over (W, n, n) arrays, so it computes only the squared distances and the
+    near pairs, in place where it can, and leaves the offset arrays until something reads them
+    (:class:`_LazyPairwise`). Every value is the same floating-point operations in the same order
+    as the plain expressions ``sqrt(dx * dx + dy * dy)``, ``c * dx + s * dy`` and
+    ``c * dy - s * dx``.
+    """
+    w, n, _ = pos.shape
+    x = np.ascontiguousarray(pos[:, :, 0])
+    y = np.ascontiguousarray(pos[:, :, 1])
+    dist2 = np.subtract(x[:, None, :], x[:, :, None])
+    dist2 *= dist2
+    dy2 = np.subtract(y[:, None, :], y[:, :, None])
+    dy2 *= dy2
+    dist2 += dy2
     near = _NO_PAIRS
     if near_range > 0:
-        w, i, j = np.nonzero(dist < near_range)
-        keep = i != j
-        near = (w[keep], i[keep], j[keep])
-    return Pairwise(dist=dist, dx=dx, dy=dy, rel_x=rel_x, rel_y=rel_y, near_range=near_range, near=near)
+        close = dist2 < _sqrt_at_least(near_range)  # dist < near_range
+        close.reshape(w, n * n)[:, :: n + 1] = False  # a robot is not its own neighbour
+        # flat indices then a divmod: much cheaper than a 3-d nonzero, same C order
+        flat = np.flatnonzero(close)
+        wi, j = np.divmod(flat, n)
+        ww, i = np.divmod(wi, n)
+        near = (ww, i, j)
+    return _LazyPairwise(dist2, x, y, np.cos(heading)[:, :, None], np.sin(heading)[:, :, None], near_range, near)

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt.world.geometry import Pairwise
+from swarmbt.world.geometry import Pairwise, dist_at, offset_at
 
 
 def unicycle(
@@ -62,8 +62,9 @@ def governor(
     w, i, j = pairs.near
     if len(w):
         h = heading[w, i]
-        d = pairs.dist[w, i, j]
-        closing = (np.cos(h) * pairs.dx[w, i, j] + np.sin(h) * pairs.dy[w, i, j]) / d
+        d = dist_at(pairs, w, i, j)
+        dx, dy = offset_at(pairs, w, i, j)
+        closing = (np.cos(h) * dx + np.sin(h) * dy) / d
         gap = np.maximum(d - 2.0 * body_radius, 0.0)
         ahead = closing > 1e-9
         limit = gap[ahead] / (2.0 * closing[ahead])

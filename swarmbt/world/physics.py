@@ -58,6 +58,13 @@ class Physics:
         self._records = records[0] if records else 0
         self._slots = np.stack(slots) if slots else np.zeros((0, self.n), dtype=np.intp)
         self._world_idx = np.arange(self.worlds)[:, None]
+        # pymunk usually lists every world's robots as one run of consecutive slots; then robot
+        # order and slot order are one slice apart and the per-step scatter and gather are views
+        self._run: slice | None = None
+        if self.worlds and self.n:
+            lo = int(self._slots[0, 0])
+            if np.array_equal(self._slots, np.broadcast_to(np.arange(lo, lo + self.n), self._slots.shape)):
+                self._run = slice(lo, lo + self.n)
         self._cmd = np.zeros((self.worlds, self._records, 2), dtype=np.float64)
         self._start = np.zeros((self.worlds, self._records, 4), dtype=np.float64)
         self._force = np.zeros((self.worlds, self._records, 2), dtype=np.float64)
@@ -139,13 +146,19 @@ class Physics:
         """
         dt = 1.0 / self.substeps
         cmd = self._cmd
-        cmd[self._world_idx, self._slots] = velocities
+        run = self._run
+        if run is not None:
+            cmd[:, run] = velocities
+        else:
+            cmd[self._world_idx, self._slots] = velocities
         self._start[:, :, 0:2] = cmd
         np.multiply(cmd, 1.0 / dt, out=self._start[:, :, 2:4])
         np.multiply(cmd, 1.0 / dt, out=self._force)
         worlds = np.flatnonzero(active)
         self._driver.step(worlds.tolist(), dt, self.substeps, self)
-        if len(worlds):
+        if len(worlds) == self.worlds and run is not None:
+            out[...] = self._pos[:, run]
+        elif len(worlds):
             raw = self._pos[worlds]
             out[worlds] = raw[np.arange(len(worlds))[:, None], self._slots[worlds]]
 
@@ -222,30 +235,46 @@ class _DirectDriver:
                 self.keep.extend([cbuf, farr, iarr])
                 datas.append(data)
                 arrs.append(farr)
+        # everything one world's step touches, looked up once rather than per step
+        self.per_world = [
+            (ptr, self.start_arr[w], self.start_data[w], self.force_arr[w], self.force_data[w],
+             self.pos_arr[w], self.pos_data[w])
+            for w, ptr in enumerate(self.ptrs)
+        ]
 
     def step(self, worlds: list[int], dt: float, substeps: int, ph: Physics) -> None:
         lib = self.lib
         each, setter, getter, step = lib.cpSpaceEachBody, self.setter, self.getter, lib.cpSpaceStep
-        timed = ph.timed
+        per_world = self.per_world
+        more = range(substeps - 1)
+        if not ph.timed:
+            for w in worlds:
+                ptr, start_arr, start_data, force_arr, force_data, pos_arr, pos_data = per_world[w]
+                start_arr.num = 0
+                each(ptr, setter, start_data)
+                step(ptr, dt)
+                for _ in more:
+                    force_arr.num = 0
+                    each(ptr, setter, force_data)
+                    step(ptr, dt)
+                pos_arr.num = 0
+                each(ptr, getter, pos_data)
+            return
         clock = time.perf_counter
+        floor = 0.0
         for w in worlds:
-            ptr = self.ptrs[w]
-            self.start_arr[w].num = 0
-            each(ptr, setter, self.start_data[w])
-            if timed:
+            ptr, start_arr, start_data, force_arr, force_data, pos_arr, pos_data = per_world[w]
+            start_arr.num = 0
+            each(ptr, setter, start_data)
+            t0 = clock()
+            step(ptr, dt)
+            floor += clock() - t0
+            for _ in more:
+                force_arr.num = 0
+                each(ptr, setter, force_data)
                 t0 = clock()
                 step(ptr, dt)
-                ph.floor_seconds += clock() - t0
-            else:
-                step(ptr, dt)
-            for _ in range(substeps - 1):
-                self.force_arr[w].num = 0
-                each(ptr, setter, self.force_data[w])
-                if timed:
-                    t0 = clock()
-                    step(ptr, dt)
-                    ph.floor_seconds += clock() - t0
-                else:
-                    step(ptr, dt)
-            self.pos_arr[w].num = 0
-            each(ptr, getter, self.pos_data[w])
+                floor += clock() - t0
+            pos_arr.num = 0
+            each(ptr, getter, pos_data)
+        ph.floor_seconds += floor

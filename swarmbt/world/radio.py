@@ -14,9 +14,76 @@ from numpy.typing import NDArray
 
 from swarmbt import rng
 from swarmbt.bt.context import Radio
-from swarmbt.world.geometry import Pairwise
+from swarmbt.world.geometry import Pairwise, within
 
 _LOSS = rng.stream_id("radio/loss")
+
+
+class _LazyRadio(Radio):
+    """A :class:`Radio` whose ``range``, ``rel_x``, ``rel_y`` and ``bearing`` are computed on first read.
+
+    They are whole (rows, n) arrays -- the bearing an ``arctan2`` over every (receiver, sender)
+    pair -- and many trees never read them; deferring them saves that work on the steps where no
+    node asks. They are still ordinary attributes to every reader (and may be assigned, as
+    :class:`Radio`'s own constructor does).
+    """
+
+    def __init__(
+        self,
+        heard: NDArray[np.bool_],
+        pairs: Pairwise,
+        messages: dict[str, np.ndarray],
+        world_of: NDArray[np.intp],
+    ) -> None:
+        self._pairs = pairs
+        self._shape = heard.shape
+        self._range: NDArray[np.float64] | None = None
+        self._rel_x: NDArray[np.float64] | None = None
+        self._rel_y: NDArray[np.float64] | None = None
+        self._bearing: NDArray[np.float64] | None = None
+        self.heard = heard
+        self.messages = messages
+        self.world_of = world_of
+
+    @property
+    def range(self) -> NDArray[np.float64]:
+        if self._range is None:
+            self._range = self._pairs.dist.reshape(self._shape)
+        return self._range
+
+    @range.setter
+    def range(self, value: NDArray[np.float64]) -> None:
+        self._range = value
+
+    @property
+    def rel_x(self) -> NDArray[np.float64]:
+        if self._rel_x is None:
+            self._rel_x = self._pairs.rel_x.reshape(self._shape)
+        return self._rel_x
+
+    @rel_x.setter
+    def rel_x(self, value: NDArray[np.float64]) -> None:
+        self._rel_x = value
+
+    @property
+    def rel_y(self) -> NDArray[np.float64]:
+        if self._rel_y is None:
+            self._rel_y = self._pairs.rel_y.reshape(self._shape)
+        return self._rel_y
+
+    @rel_y.setter
+    def rel_y(self, value: NDArray[np.float64]) -> None:
+        self._rel_y = value
+
+    @property
+    def bearing(self) -> NDArray[np.float64]:
+        if self._bearing is None:
+            self._bearing = np.arctan2(self.rel_y, self.rel_x)
+        return self._bearing
+
+    @bearing.setter
+    def bearing(self, value: NDArray[np.float64]) -> None:
+        self._bearing = value
 
 
 def hear(
@@ -30,22 +97,11 @@ def hear(
     world_of: NDArray[np.intp],
 ) -> Radio:
     """Who heard whom this step, with range and bearing, for every row."""
-    w, n, _ = pairs.dist.shape
-    heard = pairs.dist <= comm_range
-    heard &= ~np.eye(n, dtype=bool)[None]
+    heard = within(pairs, comm_range)
+    w, n, _ = heard.shape
+    heard.reshape(w, n * n)[:, :: n + 1] = False  # nobody hears itself
     if message_loss > 0:
         link = (np.arange(n, dtype=np.uint64)[:, None] * np.uint64(n) + np.arange(n, dtype=np.uint64)[None, :])
         u = rng.uniform(seeds[:, None, None], step, _LOSS, link[None, :, :])
         heard &= u >= message_loss
-    rows = w * n
-    rel_x = pairs.rel_x.reshape(rows, n)
-    rel_y = pairs.rel_y.reshape(rows, n)
-    return Radio(
-        heard=heard.reshape(rows, n),
-        range=pairs.dist.reshape(rows, n),
-        bearing=np.arctan2(rel_y, rel_x),
-        rel_x=rel_x,
-        rel_y=rel_y,
-        messages=messages,
-        world_of=world_of,
-    )
+    return _LazyRadio(heard.reshape(w * n, n), pairs, messages, world_of)

@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 
 from swarmbt.bt.context import Senses
 from swarmbt.scenario.model import Scenario
-from swarmbt.world.geometry import Pairwise
+from swarmbt.world.geometry import Pairwise, dist_at, heading_cos_sin, rel_x_at
 
 OBSTACLE_GAP = 1.0  # body radii of free space that still counts as "obstacle ahead"
 OBSTACLE_CONE = np.pi / 4  # half-angle of the forward sensing cone
@@ -42,13 +42,14 @@ def sense(
     robot_ahead = np.zeros(pos.shape[:2], dtype=bool)
     w, i, j = pairs.near
     if len(w):
-        d = pairs.dist[w, i, j]
-        hit = (d <= reach) & (pairs.rel_x[w, i, j] >= cone * d)
+        d = dist_at(pairs, w, i, j)
+        hit = (d <= reach) & (rel_x_at(pairs, w, i, j) >= cone * d)
         robot_ahead[w[hit], i[hit]] = True
     # the wall: outward radial direction within the cone and within reach of the body's edge
     gap = scenario.world.arena_radius - d_nest
     safe = np.where(d_nest > 0, d_nest, 1.0)
-    outward = (np.cos(heading) * pos[:, :, 0] + np.sin(heading) * pos[:, :, 1]) / safe
+    cos_h, sin_h = heading_cos_sin(pairs, heading)  # the very headings pairs was made from
+    outward = (cos_h * pos[:, :, 0] + sin_h * pos[:, :, 1]) / safe
     wall_ahead = (gap <= (1.0 + OBSTACLE_GAP) * r) & (outward >= cone)
     compass = np.where(puller, heading, np.nan)
     return Senses(

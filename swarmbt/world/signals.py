@@ -22,6 +22,7 @@ Sources (``source:``) are predicates on the robot's own senses and blackboard an
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -140,19 +141,31 @@ class SignalLayer:
         role = bb["role"]
         worlds, n = radio.messages["role"].shape
         heard3 = radio.heard.reshape(worlds, n, n)
-        big = np.int32(np.iinfo(np.int32).max)
+        # heard_by[w, j, i]: robot i heard robot j. With the senders on the middle axis, the
+        # reductions over senders below run across contiguous rows of receivers, which NumPy
+        # vectorises; one transposing copy, shared by every signal, is cheaper than reducing
+        # each along the short last axis
+        heard_by = np.ascontiguousarray(np.asarray(heard3, dtype=np.bool_).transpose(0, 2, 1))
+        heard01 = heard_by.view(np.uint8)
         for g in self.gradients:
+            # Any heard value of max_hops or more gives max_hops + 1 or more, which falls to 0, just
+            # as hearing nothing does; so values are clipped to ``cap`` = max_hops, which also
+            # stands for "nothing heard". The least heard value is then cap minus the largest
+            # heard (cap - value): a multiply by the 0/1 heard matrix and a maximum, in the
+            # smallest integer type that holds max_hops. This is the one (worlds, n, n) pass per
+            # gradient, several times cheaper than a masked ``where`` and a minimum in int32.
+            cap = g.max_hops
+            small = np.uint8 if cap <= np.iinfo(np.uint8).max else np.int16
             sent = radio.messages[g.name]
-            sent = np.where(sent > 0, sent, big)[:, None, :]
-            least = np.where(heard3, sent, big).min(axis=2).reshape(-1)
-            value = np.where(least < big, least + 1, 0).astype(np.int32)
+            below: NDArray[Any] = np.where((sent > 0) & (sent < cap), cap - sent, 0).astype(small)[:, :, None]
+            least = cap - (heard01 * below).max(axis=1).reshape(-1).astype(np.int32)
+            value = np.where(least < cap, least + 1, 0).astype(np.int32)
             source = np.zeros(bb.rows, dtype=bool)
             for name in g.sources:
                 source |= self._predicate(name, bb, senses, radio)
             if g.sources_relay_only:
                 source &= self._is_relay(role, g.relay)
-            value = np.where(source, 1, value).astype(np.int32)
-            value[value > g.max_hops] = 0
+            value[source] = 1  # max_hops >= 1, so a source never falls to 0
             col = bb[g.name]
             np.copyto(col, value, where=active)
             zero = col == 0
@@ -160,7 +173,7 @@ class SignalLayer:
             np.copyto(zf, np.where(zero, zf + 1, 0), where=active)
             np.copyto(nzf, np.where(zero, 0, nzf + 1), where=active)
         for f in self.floods:
-            got = (heard3 & radio.messages[f.name][:, None, :]).any(axis=2).reshape(-1)
+            got = (heard_by & radio.messages[f.name][:, :, None]).any(axis=1).reshape(-1)
             col = bb[f.name]
             np.copyto(col, col | got, where=active)
 
