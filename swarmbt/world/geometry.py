@@ -46,6 +46,7 @@ class _LazyPairwise(Pairwise):
         dist2: NDArray[np.float64],
         x: NDArray[np.float64],
         y: NDArray[np.float64],
+        heading: NDArray[np.float64],
         cos: NDArray[np.float64],
         sin: NDArray[np.float64],
         near_range: float,
@@ -55,6 +56,7 @@ class _LazyPairwise(Pairwise):
         self._dist: NDArray[np.float64] | None = None
         self.x = x  # (worlds, n) positions
         self.y = y
+        self.heading = heading  # (worlds, n), as given
         self.cos = cos  # (worlds, n, 1): cosine and sine of each receiver's heading
         self.sin = sin
         self._dx: NDArray[np.float64] | None = None
@@ -164,8 +166,9 @@ def dist_at(pairs: Pairwise, w: NDArray[np.intp], i: NDArray[np.intp], j: NDArra
 
 
 def heading_cos_sin(pairs: Pairwise, heading: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(cos(heading), sin(heading))`` for the headings ``pairs`` was computed from, reusing its own."""
-    if isinstance(pairs, _LazyPairwise) and pairs.cos.shape[:2] == heading.shape:
+    """``(cos(heading), sin(heading))``; when ``heading`` is the very array ``pairs`` was computed
+    from, its own cosines and sines (the same values, computed once)."""
+    if isinstance(pairs, _LazyPairwise) and pairs.heading is heading:
         return pairs.cos[:, :, 0], pairs.sin[:, :, 0]
     return np.cos(heading), np.sin(heading)
 
@@ -224,4 +227,5 @@ def pairwise(pos: NDArray[np.float64], heading: NDArray[np.float64], near_range:
         wi, j = np.divmod(flat, n)
         ww, i = np.divmod(wi, n)
         near = (ww, i, j)
-    return _LazyPairwise(dist2, x, y, np.cos(heading)[:, :, None], np.sin(heading)[:, :, None], near_range, near)
+    cos, sin = np.cos(heading)[:, :, None], np.sin(heading)[:, :, None]
+    return _LazyPairwise(dist2, x, y, heading, cos, sin, near_range, near)
