@@ -206,3 +206,13 @@ def test_sweeper_forages_by_gradient_while_food_is_heard_and_sweeps_again_when_i
         sim.step()
     assert np.hypot(*(sim.pos - before)[0].T).max() > 0.05
     assert t > 0
+
+
+def test_sweeper_never_reaches_food_beyond_its_line() -> None:
+    far = _found("sweeper", 3.9, 3, 7000)
+    assert not any(r.found for r in far)
+
+
+def test_adaptive_uses_the_gradient_phase_for_near_food() -> None:
+    near = _found("adaptive", 0.75, 4, 1500)
+    assert sum(r.found_in_phase == "gradient" for r in near) >= 3
