@@ -98,3 +98,10 @@ def test_entry_point_group_registers_user_nodes(user_module: Path, monkeypatch: 
     registry = Registry()
     assert "circle" in registry.names()
     assert registry.get("circle").__name__ == "Circle"
+
+
+@pytest.mark.parametrize("ref", [":", "pkg:", ":Node", "a b:C", "pkg:not-a-name"])
+def test_malformed_node_references_are_scenario_errors(ref: str) -> None:
+    with pytest.raises(ScenarioError) as err:
+        load_scenario_text(SCENARIO.replace('"my_circle_nodes:Circle"', f'"{ref}"'))
+    assert "package.module:Class" in str(err.value)

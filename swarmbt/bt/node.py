@@ -193,9 +193,12 @@ class Registry:
 def load_reference(ref: str, path: tuple[str | int, ...] = ()) -> type[Node]:
     """Import ``package.module:Class`` and check that it is a Node subclass."""
     module_name, _, attr = ref.partition(":")
+    dotted = module_name.split(".")
+    if not module_name or not attr or not all(p.isidentifier() for p in dotted) or not attr.isidentifier():
+        raise ScenarioError(f"'{ref}' is not a node reference of the form 'package.module:Class'", path)
     try:
         module = importlib.import_module(module_name)
-    except ImportError as exc:
+    except (ImportError, ValueError) as exc:
         raise ScenarioError(f"cannot import module '{module_name}' for node '{ref}': {exc}", path) from None
     obj = getattr(module, attr, None)
     if obj is None:
