@@ -20,7 +20,7 @@ import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 import yaml
 from yaml.composer import Composer
@@ -63,7 +63,7 @@ _MERGE_RE = re.compile(r"^<<$")
 class _CoreResolver(BaseResolver):
     """Implicit scalar types of the YAML 1.2 core schema (plus ``_`` digit separators and ``<<``)."""
 
-    yaml_implicit_resolvers: ClassVar[dict[Any, list[tuple[str, re.Pattern[str]]]]] = {}
+    yaml_implicit_resolvers: dict[Any, list[tuple[str, re.Pattern[str]]]] = {}  # noqa: RUF012 -- our own table, filled below
 
 
 _CoreResolver.add_implicit_resolver(BOOL, _BOOL_RE, list("tTfF"))
@@ -108,7 +108,7 @@ class _Composer(Reader, Scanner, Parser, Composer, _CoreResolver):
                         location=_loc(self._filename, event.start_mark),
                     )
                 )
-            return super().compose_node(parent, index)
+            return super().compose_node(parent, index)  # type: ignore[return-value]
         self._depth += 1
         if self._depth > MAX_DEPTH:
             event = self.peek_event()
@@ -119,7 +119,7 @@ class _Composer(Reader, Scanner, Parser, Composer, _CoreResolver):
                 )
             )
         try:
-            return super().compose_node(parent, index)
+            return super().compose_node(parent, index)  # type: ignore[return-value]
         finally:
             self._depth -= 1
 
