@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt.world.lazy import lazy
+
 _EMPTY: NDArray[np.intp] = np.zeros(0, dtype=np.intp)
 _NO_PAIRS: tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]] = (_EMPTY, _EMPTY, _EMPTY)
 
@@ -66,60 +68,30 @@ class _LazyPairwise(Pairwise):
         self.near_range = near_range
         self.near = near
 
-    @property
+    @lazy
     def dist(self) -> NDArray[np.float64]:
-        if self._dist is None:
-            self._dist = np.sqrt(self.dist2)
-        return self._dist
+        return np.sqrt(self.dist2)
 
-    @dist.setter
-    def dist(self, value: NDArray[np.float64]) -> None:
-        self._dist = value
-
-    @property
+    @lazy
     def dx(self) -> NDArray[np.float64]:
-        if self._dx is None:
-            self._dx = np.subtract(self.x[:, None, :], self.x[:, :, None])
-        return self._dx
+        return np.subtract(self.x[:, None, :], self.x[:, :, None])
 
-    @dx.setter
-    def dx(self, value: NDArray[np.float64]) -> None:
-        self._dx = value
-
-    @property
+    @lazy
     def dy(self) -> NDArray[np.float64]:
-        if self._dy is None:
-            self._dy = np.subtract(self.y[:, None, :], self.y[:, :, None])
-        return self._dy
+        return np.subtract(self.y[:, None, :], self.y[:, :, None])
 
-    @dy.setter
-    def dy(self, value: NDArray[np.float64]) -> None:
-        self._dy = value
-
-    @property
+    @lazy
     def rel_x(self) -> NDArray[np.float64]:
-        if self._rel_x is None:
-            # c * dx + s * dy, with the second product added into the first in place
-            rel_x = np.multiply(self.cos, self.dx)
-            rel_x += np.multiply(self.sin, self.dy)
-            self._rel_x = rel_x
-        return self._rel_x
+        # c * dx + s * dy, with the second product added into the first in place
+        rel_x = np.multiply(self.cos, self.dx)
+        rel_x += np.multiply(self.sin, self.dy)
+        return rel_x
 
-    @rel_x.setter
-    def rel_x(self, value: NDArray[np.float64]) -> None:
-        self._rel_x = value
-
-    @property
+    @lazy
     def rel_y(self) -> NDArray[np.float64]:
-        if self._rel_y is None:
-            rel_y = np.multiply(self.cos, self.dy)  # c * dy - s * dx
-            rel_y -= np.multiply(self.sin, self.dx)
-            self._rel_y = rel_y
-        return self._rel_y
-
-    @rel_y.setter
-    def rel_y(self, value: NDArray[np.float64]) -> None:
-        self._rel_y = value
+        rel_y = np.multiply(self.cos, self.dy)  # c * dy - s * dx
+        rel_y -= np.multiply(self.sin, self.dx)
+        return rel_y
 
 
 def _sqrt_at_most(r: float) -> float:

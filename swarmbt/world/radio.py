@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from swarmbt import rng
 from swarmbt.bt.context import Radio
 from swarmbt.world.geometry import Pairwise, within
+from swarmbt.world.lazy import lazy
 
 _LOSS = rng.stream_id("radio/loss")
 
@@ -45,45 +46,21 @@ class _LazyRadio(Radio):
         self.messages = messages
         self.world_of = world_of
 
-    @property
+    @lazy
     def range(self) -> NDArray[np.float64]:
-        if self._range is None:
-            self._range = self._pairs.dist.reshape(self._shape)
-        return self._range
+        return self._pairs.dist.reshape(self._shape)
 
-    @range.setter
-    def range(self, value: NDArray[np.float64]) -> None:
-        self._range = value
-
-    @property
+    @lazy
     def rel_x(self) -> NDArray[np.float64]:
-        if self._rel_x is None:
-            self._rel_x = self._pairs.rel_x.reshape(self._shape)
-        return self._rel_x
+        return self._pairs.rel_x.reshape(self._shape)
 
-    @rel_x.setter
-    def rel_x(self, value: NDArray[np.float64]) -> None:
-        self._rel_x = value
-
-    @property
+    @lazy
     def rel_y(self) -> NDArray[np.float64]:
-        if self._rel_y is None:
-            self._rel_y = self._pairs.rel_y.reshape(self._shape)
-        return self._rel_y
+        return self._pairs.rel_y.reshape(self._shape)
 
-    @rel_y.setter
-    def rel_y(self, value: NDArray[np.float64]) -> None:
-        self._rel_y = value
-
-    @property
+    @lazy
     def bearing(self) -> NDArray[np.float64]:
-        if self._bearing is None:
-            self._bearing = np.arctan2(self.rel_y, self.rel_x)
-        return self._bearing
-
-    @bearing.setter
-    def bearing(self, value: NDArray[np.float64]) -> None:
-        self._bearing = value
+        return np.arctan2(self.rel_y, self.rel_x)
 
 
 def hear(
