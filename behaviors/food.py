@@ -12,21 +12,16 @@ import numpy as np
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, register
 
+from ._conditions import FlagCondition
 from ._util import verdict
 
 
 @register
-class CarryingFood(Node):
+class CarryingFood(FlagCondition):
     """SUCCESS for robots holding a food unit, FAILURE for empty-handed ones."""
 
     name = "carrying_food"
-    kind = "condition"
-
-    class Params(NodeParams):
-        pass
-
-    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(ctx.bb["carrying"][idx])
+    key = "carrying"
 
 
 @register

@@ -18,6 +18,7 @@ from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.errors import ScenarioError
 
+from ._conditions import FlagCondition
 from ._util import constant, neighbours, require_role, row_count, sent, verdict
 
 
@@ -112,14 +113,8 @@ class SetRole(Node):
 
 
 @register
-class IsPuller(Node):
+class IsPuller(FlagCondition):
     """SUCCESS for the sweeper's pullers (the robots built with a compass), FAILURE for the others."""
 
     name = "is_puller"
-    kind = "condition"
-
-    class Params(NodeParams):
-        pass
-
-    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(ctx.bb["puller"][idx].astype(bool, copy=False))
+    key = "puller"

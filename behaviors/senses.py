@@ -6,51 +6,30 @@ world computes them each step before the trees tick.
 
 from __future__ import annotations
 
-import numpy as np
+from swarmbt.bt.node import register
 
-from swarmbt.bt.context import IndexArray, TickContext
-from swarmbt.bt.node import Node, NodeParams, register
-
-from ._util import verdict
+from ._conditions import SenseCondition
 
 
 @register
-class AtNest(Node):
+class AtNest(SenseCondition):
     """SUCCESS for robots touching the nest, FAILURE for the others."""
 
     name = "at_nest"
-    kind = "condition"
-
-    class Params(NodeParams):
-        pass
-
-    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(ctx.senses.at_nest[idx])
+    sense = "at_nest"
 
 
 @register
-class AtFood(Node):
+class AtFood(SenseCondition):
     """SUCCESS for robots touching the food source, FAILURE for the others."""
 
     name = "at_food"
-    kind = "condition"
-
-    class Params(NodeParams):
-        pass
-
-    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(ctx.senses.at_food[idx])
+    sense = "at_food"
 
 
 @register
-class ObstacleAhead(Node):
+class ObstacleAhead(SenseCondition):
     """SUCCESS for robots whose proximity sensor sees a robot or the wall just ahead, else FAILURE."""
 
     name = "obstacle_ahead"
-    kind = "condition"
-
-    class Params(NodeParams):
-        pass
-
-    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(ctx.senses.obstacle_ahead[idx])
+    sense = "obstacle_ahead"
