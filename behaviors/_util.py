@@ -1,4 +1,4 @@
-"""Shared pieces of the node library: parameter checks, row-safe reductions, steering, spring links.
+"""Shared pieces of the node library: parameter checks, row-safe reductions, steering, spring sums.
 
 Every node computes each robot's result from that robot's rows only, and the two executors call a
 node with all rows at once or one row at a time. The helpers here are written so that the result
@@ -8,8 +8,9 @@ neighbour even if a radio model forgets to mask the diagonal.
 
 They are also where the node library spends its time, so they are written for few NumPy calls per
 node (at 20 robots a call costs about as much as its arithmetic) and no (rows, n, n) temporaries
-(at 2000 robots those dominate): :func:`steer_clear` and :func:`relative_links` work only on the
-pairs that matter, with exactly the arithmetic of the all-pairs formulas they replace.
+(at 2000 robots those dominate): :func:`steer_clear` and :func:`spring_sums` work only on the
+pairs that matter, with exactly the arithmetic of the all-pairs formulas they replace. The
+relative-neighbourhood test of ``line_spring`` has a module of its own, :mod:`._relative`.
 """
 
 from __future__ import annotations
@@ -237,173 +238,24 @@ def _steer(
     return np.asarray(heading, dtype=np.float64), np.where(spins, turn, 0)
 
 
-_SQUARED_LOW, _SQUARED_HIGH = 1.0 - 1e-9, 1.0 + 1e-9
-_SQUARED_SAFE = (1e-290, 1e290)  # squared ranges far from underflow and overflow
-_NOT_BLOCKER = np.array([np.inf, 0.0])  # added to a range: inf for robots that cannot block
-_ALL_PAIRS = 16384  # up to this many (robot, j, k) triples, one pass over all pairs costs less
 _FRESH_BYTES = 65536  # arrays up to this size are allocated afresh (cheap); larger ones are reused
-
-
-def relative_links(
-    mask: NDArray[np.bool_],
-    blockers: NDArray[np.bool_],
-    ranges: NDArray[np.float64],
-    rel_x: NDArray[np.float64],
-    rel_y: NDArray[np.float64],
-) -> NDArray[np.bool_]:
-    """``mask`` without the links to neighbours j that some ``blockers`` neighbour k blocks.
-
-    k blocks j when it is nearer than j both to the robot and to j: ``ranges[k] < ranges[j]`` and
-    ``hypot(rel_x[j] - rel_x[k], rel_y[j] - rel_y[k]) < ranges[j]`` -- the relative-neighbourhood
-    test, row by row, with the same result as evaluating it for every (j, k) pair at once.
-
-    It is computed without the (rows, n, n) array of every pair: each robot's blockers are tried
-    from the nearest out, a link leaves the search once blocked or once the next blocker is no
-    nearer than it, and a row leaves once no link of it is still in question (the nearest one or
-    two blockers settle almost every link). Squared distances decide wherever they lie more than a
-    relative 1e-9 from the squared range; ``hypot`` itself decides the rest, so the outcome is the
-    hypot test's, bit for bit. Work arrays are (n, rows), so that per-robot values broadcast and
-    reduce along contiguous memory, and are reused from call to call. A handful of robots (a world
-    ticked alone) take every pair at once instead, with the same squared-distance test.
-    """
-    m, n = mask.shape
-    if m == 0 or n == 0:
-        return mask.copy()
-    b = np.asarray(blockers, dtype=np.bool_)
-    if m * n * n <= _ALL_PAIRS:
-        r2 = ranges * ranges
-        if (mask & ~((r2 > _SQUARED_SAFE[0]) & (r2 < _SQUARED_SAFE[1]))).any():
-            return _relative_links_dense(mask, b, ranges, rel_x, rel_y)
-        return _relative_links_squared(mask, b, ranges, rel_x, rel_y)
-    todo = np.ascontiguousarray(mask.T)
-    rr, hi, lo, key, xs, ys, dx, dy = _workspace((n, m))
-    np.copyto(rr, ranges.T)
-    np.multiply(rr, rr, out=hi)
-    if (todo & ~((hi > _SQUARED_SAFE[0]) & (hi < _SQUARED_SAFE[1]))).any():
-        return _relative_links_dense(mask, b, ranges, rel_x, rel_y)
-    np.multiply(hi, _SQUARED_LOW, out=lo)
-    hi *= _SQUARED_HIGH
-    # the next blocker to try is the nearest one not tried yet (tried ones become inf)
-    _NOT_BLOCKER.take(b.T.view(np.uint8), out=key)
-    key += ranges.T
-    np.copyto(xs, rel_x.T)
-    np.copyto(ys, rel_y.T)
-    blocked = np.zeros((n, m), dtype=bool)
-    with np.errstate(over="ignore", invalid="ignore"):  # far-off coordinates square to inf: not nearer
-        _search(key, rr, lo, hi, xs, ys, todo, blocked, dx, dy)
-    return np.ascontiguousarray(mask & ~blocked.T)
-
 
 _SCRATCH = threading.local()
 
 
-def _workspace(shape: tuple[int, int], count: int = 8, name: str = "relative") -> list[NDArray[np.float64]]:
-    """``count`` float64 scratch arrays of ``shape``, kept per thread under ``name``.
+def scratch(shape: tuple[int, int], count: int, name: str, dtype: type[np.generic] = np.float64) -> list[np.ndarray]:
+    """``count`` scratch arrays of ``shape`` and ``dtype``, kept per thread under ``name``.
 
     Every caller writes what it reads, so the reuse changes no result; it saves the page faults of
-    fresh arrays of (rows × n) floats, which cost as much as the arithmetic on them.
+    fresh arrays of (rows × n) values, which cost as much as the arithmetic on them.
     """
-    pool: dict[str, list[NDArray[np.float64]]] | None = getattr(_SCRATCH, "pool", None)
+    pool: dict[str, list[np.ndarray]] | None = getattr(_SCRATCH, "pool", None)
     if pool is None:
         pool = _SCRATCH.pool = {}
     bufs = pool.get(name)
-    if bufs is None or bufs[0].shape != shape:
-        bufs = pool[name] = [np.empty(shape) for _ in range(count)]
+    if bufs is None or bufs[0].shape != shape or len(bufs) != count or bufs[0].dtype != dtype:
+        bufs = pool[name] = [np.empty(shape, dtype=dtype) for _ in range(count)]
     return bufs
-
-
-def _search(
-    key: NDArray[np.float64],
-    rr: NDArray[np.float64],
-    lo: NDArray[np.float64],
-    hi: NDArray[np.float64],
-    xs: NDArray[np.float64],
-    ys: NDArray[np.float64],
-    todo: NDArray[np.bool_],
-    blocked: NDArray[np.bool_],
-    dx_buf: NDArray[np.float64],
-    dy_buf: NDArray[np.float64],
-) -> None:
-    """The loop of :func:`relative_links` over (n, rows) arrays: marks ``blocked`` in place.
-
-    ``key`` (tried blockers become inf) and the other arrays are consumed; ``dx_buf`` and
-    ``dy_buf`` are scratch space.
-    """
-    n, m = key.shape
-    cols: NDArray[np.intp] | None = None  # robots still searched (None: all)
-    pick = np.arange(m)
-    for _ in range(n):
-        nearest = np.minimum.reduce(key, axis=0)
-        live = todo & (nearest[None, :] < rr)  # links that this blocker is nearer than
-        alive = live.any(axis=0)
-        left = np.count_nonzero(alive)
-        if left == 0:
-            break
-        k = (key == nearest[None, :]).argmax(axis=0)
-        key[k, pick] = np.inf
-        if 2 * left < len(alive):  # drop the robots that are settled
-            keep = np.flatnonzero(alive)
-            cols = keep if cols is None else cols[keep]
-            live, k = live[:, keep], k[keep]
-            key, rr, lo, hi, xs, ys = key[:, keep], rr[:, keep], lo[:, keep], hi[:, keep], xs[:, keep], ys[:, keep]
-            pick = np.arange(left)
-        xk, yk = xs[k, pick][None, :], ys[k, pick][None, :]
-        d, dy = dx_buf[:, : len(pick)], dy_buf[:, : len(pick)]
-        np.subtract(xs, xk, out=d)
-        d *= d
-        np.subtract(ys, yk, out=dy)
-        dy *= dy
-        d += dy
-        hit = live & (d < lo)
-        unsure = live & (d <= hi)
-        unsure ^= hit
-        if unsure.any():
-            hit |= unsure & (np.hypot(xs - xk, ys - yk) < rr)
-        if cols is None:
-            blocked |= hit
-        else:
-            blocked[:, cols] |= hit
-        todo = live ^ hit
-
-
-def _relative_links_dense(
-    mask: NDArray[np.bool_],
-    blockers: NDArray[np.bool_],
-    ranges: NDArray[np.float64],
-    rel_x: NDArray[np.float64],
-    rel_y: NDArray[np.float64],
-) -> NDArray[np.bool_]:
-    """:func:`relative_links` over every (j, k) pair at once: for ranges too small or too large for
-    squared distances to be trusted."""
-    djk = np.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
-    dij = ranges[:, :, None]
-    blocker = blockers[:, None, :] & (ranges[:, None, :] < dij) & (djk < dij)
-    return mask & ~blocker.any(axis=2)
-
-
-def _relative_links_squared(
-    mask: NDArray[np.bool_],
-    blockers: NDArray[np.bool_],
-    ranges: NDArray[np.float64],
-    rel_x: NDArray[np.float64],
-    rel_y: NDArray[np.float64],
-) -> NDArray[np.bool_]:
-    """:func:`relative_links` over every (j, k) pair at once, squared distances deciding where sure."""
-    with np.errstate(over="ignore", invalid="ignore"):
-        d = rel_x[:, :, None] - rel_x[:, None, :]
-        d *= d
-        dy = rel_y[:, :, None] - rel_y[:, None, :]
-        dy *= dy
-        d += dy
-        r2 = (ranges * ranges)[:, :, None]
-        nearer = blockers[:, None, :] & (ranges[:, None, :] < ranges[:, :, None])
-        hit = nearer & (d < r2 * _SQUARED_LOW)
-        unsure = nearer & (d <= r2 * _SQUARED_HIGH)
-        unsure ^= hit
-        if unsure.any():
-            djk = np.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
-            hit |= unsure & (djk < ranges[:, :, None])
-    return mask & ~hit.any(axis=2)
 
 
 def spring_sums(
@@ -424,7 +276,7 @@ def spring_sums(
     at = np.flatnonzero(mask)
     k = a_over_rc - b / np.ravel(ranges)[at]
     if mask.size * 8 > _FRESH_BYTES:
-        fx, fy = _workspace(mask.shape, 2, "spring")
+        fx, fy = scratch(mask.shape, 2, "spring")
         fx.fill(0.0)
         fy.fill(0.0)
     else:

@@ -32,7 +32,8 @@ from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, register
 
-from ._util import neighbours, relative_links, sent, spring_sums
+from ._relative import relative_links
+from ._util import neighbours, sent, spring_sums
 
 
 def _all_rows(idx: IndexArray, rows: int) -> bool:

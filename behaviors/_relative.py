@@ -1,0 +1,366 @@
+"""The relative-neighbourhood test of ``line_spring``: the links that no nearer robot blocks.
+
+A robot keeps its link to a heard neighbour j unless some *blocker* k it hears is nearer than j
+both to the robot and to j::
+
+    ranges[k] < ranges[j]  and  hypot(rel_x[j] - rel_x[k], rel_y[j] - rel_y[k]) < ranges[j]
+
+That test, in float64, for every (j, k) pair of a row, defines the result. Every path below returns
+exactly that result, bit for bit: the two executors tick a row alone or all rows at once, and they
+must agree on every link of the sweeper's line.
+
+Which path runs depends on the size:
+
+* **A few rows** (a world of a handful of robots, or one robot ticked alone by the py_trees
+  executor): every (j, k) pair at once, :func:`_all_pairs`.
+* **Many rows** (the batched executor): a search over each row's blockers from the nearest out,
+  :func:`_search_float32`. A link leaves the search once blocked, or once the next blocker is no
+  nearer than it; a row leaves once none of its links is still in question. The nearest one or
+  two blockers settle almost every link, so the search costs a few passes over the (n, rows)
+  arrays instead of the n passes of every pair. Those passes are limited by memory traffic, so
+  they run in float32, which halves it; float32 decides a link only where its rounding error,
+  bounded below, cannot change the answer, and float64 decides the rest (a few links a call).
+* **Scales float32 cannot hold** (coordinates beyond 1e15, or a row whose largest coordinate is
+  below 1e-15) and negative ranges: the same search in float64, :func:`_search_float64`.
+
+Why the float32 test is exact where it decides. Let S be the largest |x|, |y| or range among the
+row's links and blockers, and u = 2**-24 float32's unit roundoff. Rounding the inputs, the
+differences, the squares and the sum moves the squared distance by at most 48·u·S² (< 3e-6·S²),
+and the squared range by at most 5·u·S². A link is declared blocked only if the float32 squared
+distance is below the squared range by more than the band 2e-5·S², and not blocked only if above it
+by more than the band, so the float64 hypot test agrees; between the two, float64 decides. Range
+comparisons need no band: rounding to float32 keeps order, so ``float32(a) < float32(b)`` implies
+``a < b``; ties in float32 are decided in float64.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._util import scratch
+
+_ALL_PAIRS = 16384  # up to this many (row, j, k) triples, one pass over every pair costs less
+
+# float64 search and the every-pair path: squared distances decide outside a relative 1e-9 band
+_SQUARED_LOW, _SQUARED_HIGH = 1.0 - 1e-9, 1.0 + 1e-9
+_SQUARED_SAFE = (1e-290, 1e290)  # squared ranges far from underflow and overflow
+_NOT_BLOCKER = np.array([np.inf, 0.0])  # added to a range: inf for robots that cannot block
+
+# float32 search
+_BELOW, _ABOVE = np.float32(1 - 2e-5), np.float32(1 + 2e-5)  # undecided band around the squared range
+_RANGES = (np.float32(1e-15), np.float32(1e15))  # ranges whose squares float32 holds, band and all
+_CONSISTENT = np.float32(1 + 1e-6)  # |x| and |y| may exceed the range by this factor (rounding)
+_SETTLE_CELLS = 4096  # when (links in question) × n is down to this, settle them all at once
+_KEY_BITS_MAX = 16  # sender indices packed into the low bits of a float32 range (n <= 65536)
+_UNBLOCKER = np.int32(0x7F800000)  # key of a cell that cannot block: +inf read as a float32
+_TRIED = np.int32(0x7FFFFFFF)  # key of a blocker already tried: NaN read as a float32, above all
+
+
+def relative_links(
+    mask: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """``mask`` without the links to neighbours j that some ``blockers`` neighbour k blocks.
+
+    All arrays are (rows, n): for each row, which of the n senders are links (``mask``) and which
+    may block (``blockers``), and each sender's range and offset in the row's frame. The result is
+    the module's definition, row by row; which path computes it changes only the time taken.
+    """
+    m, n = mask.shape
+    if m == 0 or n == 0:
+        return mask.copy()
+    b = np.asarray(blockers, dtype=np.bool_)
+    if m * n * n <= _ALL_PAIRS:
+        return _all_pairs(mask, b, ranges, rel_x, rel_y)
+    out = _search_float32(mask, b, ranges, rel_x, rel_y)
+    if out is None:
+        out = _search_float64(mask, b, ranges, rel_x, rel_y)
+    return out
+
+
+# -- many rows, float32 ------------------------------------------------------------------------------
+
+
+def _search_float32(
+    mask: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_] | None:
+    """The search over blockers in float32 (module docstring); ``None`` where float32 cannot hold
+    the inputs.
+
+    Work arrays are (n, rows), so that per-row values broadcast and reduce along contiguous memory,
+    and they are reused from call to call (fresh arrays this size cost their page faults). The
+    next blocker of each row is the minimum of a key: the blocker's float32 range with its low bits
+    replaced by its index, so one integer minimum finds both. The key orders blockers only roughly
+    (ranges within a few float32 steps tie), which is safe: a link stays in question while its
+    range is not below the key's range, and the key's range is never above the blocker's. The last
+    few links in question are settled by :func:`_settle`, all their blockers at once.
+    """
+    m, n = mask.shape
+    bits = max(1, (n - 1).bit_length())
+    if bits > _KEY_BITS_MAX:
+        return None
+    low = np.int32((1 << bits) - 1)
+    todo = np.ascontiguousarray(mask.T)
+    can_block = np.ascontiguousarray(blockers.T)
+    x, y, r, inv, d, e = scratch((n, m), 6, "relative32", np.float32)
+    key = scratch((n, m), 1, "relative32_key", np.int32)[0]
+    with np.errstate(over="ignore", invalid="ignore"):  # out of float32's range: caught below
+        np.copyto(x, rel_x.T, casting="same_kind")
+        np.copyto(y, rel_y.T, casting="same_kind")
+        np.copyto(r, ranges.T, casting="same_kind")
+        if not _fits_float32(todo | can_block, r, x, y, d, e):
+            return None
+    with np.errstate(divide="ignore"):  # a zero range: inf, and then no distance is below it
+        np.multiply(r, r, out=inv)
+        np.reciprocal(inv, out=inv)
+    np.bitwise_and(r.view(np.int32), ~low, out=key)
+    key |= np.arange(n, dtype=np.int32)[:, None]
+    key |= np.logical_not(can_block).view(np.uint8) * _UNBLOCKER
+
+    blocked = np.zeros((n, m), dtype=bool)
+    cols: NDArray[np.intp] | None = None  # rows still searched (None: all)
+    pick = np.arange(m)
+    high = ~low
+    for step in range(n):
+        nearest = np.minimum.reduce(key, axis=0)
+        if step == 0 and (nearest < 0).any():
+            return None  # a negative range: float32 keys would not order it
+        floor = (nearest & high).view(np.float32)
+        live = todo & (r >= floor)  # links the blockers not yet tried may still be nearer than
+        count = np.count_nonzero(live)
+        if count * n <= _SETTLE_CELLS:
+            if count:
+                where = np.flatnonzero(live)
+                senders, at = np.divmod(where, live.shape[1])
+                rows = pick[at] if cols is None else cols[at]
+                hits = _settle(rows, senders, blockers, ranges, rel_x, rel_y)
+                blocked[senders[hits], rows[hits]] = True
+            break
+        alive = live.any(axis=0)
+        left = np.count_nonzero(alive)
+        if 2 * left < len(alive):  # drop the rows that are settled
+            keep = np.flatnonzero(alive)
+            cols = keep if cols is None else cols[keep]
+            live, nearest = live.take(keep, axis=1), nearest[keep]
+            # take, not [:, keep]: that would give Fortran-ordered arrays, slow against the rest
+            key, r, inv, x, y = (a.take(keep, axis=1) for a in (key, r, inv, x, y))
+            pick = np.arange(left)
+        w = len(pick)
+        k = nearest & low
+        at = k * w + pick  # the blocker's cell, in the flat (n, w) arrays
+        key.put(at, _TRIED)
+        xk, yk, rk = x.take(at), y.take(at), r.take(at)
+        dist2, dy2 = d.reshape(-1)[: n * w].reshape(n, w), e.reshape(-1)[: n * w].reshape(n, w)
+        np.subtract(x, xk, out=dist2)
+        dist2 *= dist2
+        np.subtract(y, yk, out=dy2)
+        dy2 *= dy2
+        dist2 += dy2
+        with np.errstate(invalid="ignore"):  # 0 / 0 at a zero range: NaN, never below the band
+            dist2 *= inv  # the squared distance over the squared range
+        hit = live & (dist2 < _BELOW)
+        hit &= r > rk  # surely nearer (a blocker's own link never is); float32 ties go to float64
+        unsure = live & (dist2 <= _ABOVE)
+        unsure ^= hit
+        unsure.put(at, False)  # a blocker does not block its own link
+        if unsure.any():
+            hit |= _decide(unsure, k, pick if cols is None else cols, ranges, rel_x, rel_y)
+        if cols is None:
+            blocked |= hit
+        else:  # few hits by now: mark them one by one
+            senders, at = np.divmod(np.flatnonzero(hit), w)
+            blocked[senders, cols[at]] = True
+        todo = live ^ hit
+    return np.ascontiguousarray(mask & ~blocked.T)
+
+
+def _fits_float32(
+    cells: NDArray[np.bool_],
+    r: NDArray[np.float32],
+    x: NDArray[np.float32],
+    y: NDArray[np.float32],
+    buf: NDArray[np.float32],
+    buf2: NDArray[np.float32],
+) -> bool:
+    """Whether float32 may decide for these ``cells``: ranges in [1e-15, 1e15) (or 0) and offsets
+    no longer than their ranges allow (``|x|, |y| <= range``, to within ``_CONSISTENT``), which
+    bounds every rounding error by the range. ``buf`` and ``buf2`` are scratch space."""
+    np.multiply(r, _CONSISTENT, out=buf)
+    ok = np.abs(x, out=buf2) <= buf
+    ok &= np.abs(y, out=buf2) <= buf
+    ok &= r < _RANGES[1]
+    ok &= (r >= _RANGES[0]) | (r == 0)
+    return not (cells & ~ok).any()
+
+
+def _decide(
+    unsure: NDArray[np.bool_],
+    k: NDArray[np.int32],
+    rows: NDArray[np.intp],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """The float64 test for the (sender, column) cells float32 left ``unsure``: does blocker
+    ``k[column]`` block them? ``rows[column]`` is the column's row of the original arrays."""
+    cells = np.flatnonzero(unsure)
+    jj, cc = np.divmod(cells, unsure.shape[1])
+    row, kk = rows[cc], k[cc]
+    rj = ranges[row, jj]
+    near = np.hypot(rel_x[row, jj] - rel_x[row, kk], rel_y[row, jj] - rel_y[row, kk])
+    out = np.zeros_like(unsure)
+    out.put(cells[(ranges[row, kk] < rj) & (near < rj)], True)
+    return out
+
+
+def _settle(
+    rows: NDArray[np.intp],
+    senders: NDArray[np.intp],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """Whether any blocker of its row blocks each link (``rows[i]``, ``senders[i]``): the
+    definition in float64, every blocker at once -- for the few links a search leaves last, where
+    one pass over (links, n) costs less than the rounds that would try their blockers one by one."""
+    rj = ranges[rows, senders][:, None]
+    rk = ranges[rows]
+    dx = rel_x[rows] - rel_x[rows, senders][:, None]
+    dy = rel_y[rows] - rel_y[rows, senders][:, None]
+    with np.errstate(over="ignore", invalid="ignore"):
+        d2 = dx * dx
+        d2 += dy * dy
+        r2 = rj * rj
+        nearer = blockers[rows] & (rk < rj)
+        hit = nearer & (d2 < r2 * _SQUARED_LOW)
+        unsure = nearer & (d2 <= r2 * _SQUARED_HIGH)
+        unsure ^= hit
+        if unsure.any():
+            hit |= unsure & (np.hypot(dx, dy) < rj)
+    return np.asarray(hit.any(axis=1), dtype=np.bool_)
+
+
+# -- many rows, float64 ------------------------------------------------------------------------------
+
+
+def _search_float64(
+    mask: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """The search over blockers in float64, for inputs float32 cannot hold.
+
+    Squared distances decide where they lie more than a relative 1e-9 from the squared range,
+    ``hypot`` the rest; ranges whose squares leave float64's safe range take every pair at once.
+    """
+    m, n = mask.shape
+    todo = np.ascontiguousarray(mask.T)
+    rr, hi, lo, key, xs, ys, dx, dy = scratch((n, m), 8, "relative64", np.float64)
+    np.copyto(rr, ranges.T)
+    with np.errstate(over="ignore"):  # squares beyond float64: caught just below
+        np.multiply(rr, rr, out=hi)
+    if (todo & ~((hi > _SQUARED_SAFE[0]) & (hi < _SQUARED_SAFE[1]))).any():
+        return _every_pair_hypot(mask, blockers, ranges, rel_x, rel_y)
+    np.multiply(hi, _SQUARED_LOW, out=lo)
+    hi *= _SQUARED_HIGH
+    # the next blocker to try is the nearest one not tried yet (tried ones become inf)
+    _NOT_BLOCKER.take(blockers.T.view(np.uint8), out=key)
+    key += ranges.T
+    np.copyto(xs, rel_x.T)
+    np.copyto(ys, rel_y.T)
+    blocked = np.zeros((n, m), dtype=bool)
+    cols: NDArray[np.intp] | None = None
+    pick = np.arange(m)
+    with np.errstate(over="ignore", invalid="ignore"):  # far-off coordinates square to inf: not nearer
+        for _ in range(n):
+            nearest = np.minimum.reduce(key, axis=0)
+            live = todo & (nearest[None, :] < rr)
+            alive = live.any(axis=0)
+            left = np.count_nonzero(alive)
+            if left == 0:
+                break
+            k = (key == nearest[None, :]).argmax(axis=0)
+            key[k, pick] = np.inf
+            if 2 * left < len(alive):
+                keep = np.flatnonzero(alive)
+                cols = keep if cols is None else cols[keep]
+                live, k = live.take(keep, axis=1), k[keep]
+                key, rr, lo, hi, xs, ys = (a.take(keep, axis=1) for a in (key, rr, lo, hi, xs, ys))
+                pick = np.arange(left)
+            xk, yk = xs[k, pick][None, :], ys[k, pick][None, :]
+            w = len(pick)
+            dist2, dy2 = dx.reshape(-1)[: n * w].reshape(n, w), dy.reshape(-1)[: n * w].reshape(n, w)
+            np.subtract(xs, xk, out=dist2)
+            dist2 *= dist2
+            np.subtract(ys, yk, out=dy2)
+            dy2 *= dy2
+            dist2 += dy2
+            hit = live & (dist2 < lo)
+            unsure = live & (dist2 <= hi)
+            unsure ^= hit
+            if unsure.any():
+                hit |= unsure & (np.hypot(xs - xk, ys - yk) < rr)
+            if cols is None:
+                blocked |= hit
+            else:
+                blocked[:, cols] |= hit
+            todo = live ^ hit
+    return np.ascontiguousarray(mask & ~blocked.T)
+
+
+# -- a few rows: every pair ----------------------------------------------------------------------------
+
+
+def _all_pairs(
+    mask: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """Every (j, k) pair at once, squared distances deciding where sure, ``hypot`` the rest."""
+    with np.errstate(over="ignore"):  # squares beyond float64: caught just below
+        r2 = ranges * ranges
+    if (mask & ~((r2 > _SQUARED_SAFE[0]) & (r2 < _SQUARED_SAFE[1]))).any():
+        return _every_pair_hypot(mask, blockers, ranges, rel_x, rel_y)
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = rel_x[:, :, None] - rel_x[:, None, :]
+        d *= d
+        dy = rel_y[:, :, None] - rel_y[:, None, :]
+        dy *= dy
+        d += dy
+        r2j = r2[:, :, None]
+        nearer = blockers[:, None, :] & (ranges[:, None, :] < ranges[:, :, None])
+        hit = nearer & (d < r2j * _SQUARED_LOW)
+        unsure = nearer & (d <= r2j * _SQUARED_HIGH)
+        unsure ^= hit
+        if unsure.any():
+            djk = np.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
+            hit |= unsure & (djk < ranges[:, :, None])
+    return mask & ~hit.any(axis=2)
+
+
+def _every_pair_hypot(
+    mask: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    ranges: NDArray[np.float64],
+    rel_x: NDArray[np.float64],
+    rel_y: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """The definition itself, every (j, k) pair in float64 ``hypot``: the reference the other
+    paths are tested against, and the path for ranges whose squares float64 cannot hold."""
+    djk = np.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
+    dij = ranges[:, :, None]
+    blocker = blockers[:, None, :] & (ranges[:, None, :] < dij) & (djk < dij)
+    return mask & ~blocker.any(axis=2)
