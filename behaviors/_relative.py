@@ -233,14 +233,14 @@ def _settle(
     definition in float64, every blocker at once -- for the few links a search leaves last, where
     one pass over (links, n) costs less than the rounds that would try their blockers one by one."""
     rj = ranges[rows, senders][:, None]
-    rk = ranges[rows]
-    dx = rel_x[rows] - rel_x[rows, senders][:, None]
-    dy = rel_y[rows] - rel_y[rows, senders][:, None]
+    rk = ranges.take(rows, axis=0)  # take copies whole rows: faster than ranges[rows]
+    dx = rel_x.take(rows, axis=0) - rel_x[rows, senders][:, None]
+    dy = rel_y.take(rows, axis=0) - rel_y[rows, senders][:, None]
     with np.errstate(over="ignore", invalid="ignore"):
         d2 = dx * dx
         d2 += dy * dy
         r2 = rj * rj
-        nearer = blockers[rows] & (rk < rj)
+        nearer = blockers.take(rows, axis=0) & (rk < rj)
         hit = nearer & (d2 < r2 * _SQUARED_LOW)
         unsure = nearer & (d2 <= r2 * _SQUARED_HIGH)
         unsure ^= hit

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import threading
 from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -68,9 +69,18 @@ def require_signal(world: WorldInfo, signal: str, param: str, kinds: Iterable[st
         )
 
 
+def rows_of(values: np.ndarray, idx: IndexArray) -> np.ndarray:
+    """``values[idx]`` for a (rows, n) array: its rows ``idx``, as a new array.
+
+    ``take`` copies each row whole, several times faster than fancy indexing's element-wise
+    copy (measured with NumPy 2: 2.5 µs against 20 µs for 2000 rows of 20 booleans).
+    """
+    return np.take(values, idx, axis=0)
+
+
 def neighbours(ctx: TickContext, idx: IndexArray) -> NDArray[np.bool_]:
     """(len(idx), n): which senders of its world each robot heard this step, never itself."""
-    mask = ctx.radio.heard[idx]
+    mask = rows_of(ctx.radio.heard, idx)
     if mask.dtype != np.bool_:
         mask = mask.astype(bool)
     mask[np.arange(len(idx)), ctx.local[idx]] = False
@@ -79,14 +89,32 @@ def neighbours(ctx: TickContext, idx: IndexArray) -> NDArray[np.bool_]:
 
 def sent(ctx: TickContext, idx: IndexArray, key: str) -> np.ndarray:
     """(len(idx), n): the ``key`` value every sender of each robot's world broadcast."""
-    return np.asarray(ctx.radio.messages[key])[ctx.world_of[idx]]
+    return rows_of(np.asarray(ctx.radio.messages[key]), ctx.world_of[idx])
 
 
-def heard_values(ctx: TickContext, idx: IndexArray, key: str) -> tuple[NDArray[np.bool_], np.ndarray]:
-    """The neighbour mask and the ``key`` values heard (0 where nothing was heard)."""
-    mask = neighbours(ctx, idx)
-    values = sent(ctx, idx, key)
-    return mask, np.where(mask, values, np.zeros((), dtype=values.dtype))
+_BITS = {1: np.int8, 2: np.int16, 4: np.int32, 8: np.int64}
+
+
+def fill_outside(mask: NDArray[np.bool_], values: np.ndarray, fill: float | np.number[Any]) -> np.ndarray:
+    """``np.where(mask, values, fill)`` for a scalar ``fill``, bit for bit, several times faster.
+
+    ``np.where`` branches on every element, and on a mask as irregular as "which neighbours were
+    heard" that costs about 3 ns an element (130 µs for 2000 × 20); blending the bit patterns,
+    ``((values ^ fill) & -mask) ^ fill``, costs a few array passes and no branches.
+    """
+    dtype = np.result_type(values, fill)  # the type np.where would give
+    v = np.ascontiguousarray(values, dtype=dtype)
+    ints = _BITS.get(dtype.itemsize)
+    if ints is None or dtype.kind not in "iuf" or v.shape != np.shape(mask):
+        return np.where(mask, values, fill)
+    bits = v.view(ints)
+    f = np.asarray(fill, dtype=dtype).view(ints)
+    select = np.asarray(mask, dtype=np.bool_).view(np.uint8).astype(ints)
+    np.negative(select, out=select)  # all ones where mask holds, zeros elsewhere
+    out = np.bitwise_xor(bits, f)
+    out &= select
+    out ^= f
+    return out.view(v.dtype)
 
 
 def row_sum(values: np.ndarray) -> NDArray[np.float64]:
@@ -94,9 +122,26 @@ def row_sum(values: np.ndarray) -> NDArray[np.float64]:
     return np.add.reduce(np.ascontiguousarray(values, dtype=np.float64), axis=1)
 
 
+_EXACT_COUNT = 1 << 24  # float32 holds every integer up to this exactly
+
+
 def row_count(mask: np.ndarray) -> NDArray[np.int64]:
-    """Number of true entries per row."""
-    return np.add.reduce(np.asarray(mask, dtype=np.bool_), axis=1, dtype=np.int64)
+    """Number of true entries per row.
+
+    A float32 matrix-vector product with a vector of ones: the counts are small integers, which
+    float32 sums exactly in any order, and the product is several times faster than NumPy's sum
+    along a short axis (rows of a few dozen senders).
+    """
+    m = np.asarray(mask, dtype=np.bool_)
+    if m.ndim != 2 or m.shape[1] >= _EXACT_COUNT:
+        return np.add.reduce(m, axis=-1, dtype=np.int64)
+    ones = np.ones(m.shape[1], dtype=np.float32)
+    return (m.view(np.uint8).astype(np.float32) @ ones).astype(np.int64)
+
+
+def row_any(mask: np.ndarray) -> NDArray[np.bool_]:
+    """Whether each row has a true entry (:func:`row_count` > 0, for the same reason)."""
+    return np.asarray(row_count(mask) > 0, dtype=np.bool_)
 
 
 def verdict(ok: np.ndarray) -> NDArray[np.int8]:
@@ -147,7 +192,7 @@ def steer_clear(
     it turns and it would rock back and forth. Hemmed in on every side, it drives where it closes
     least on its neighbours, which the world allows slowly. Touching nothing, it asks for ``want``.
     """
-    ranges = np.asarray(ctx.radio.range[idx], dtype=np.float64)
+    ranges = np.asarray(rows_of(ctx.radio.range, idx), dtype=np.float64)
     return steer_rows(ctx, idx, want, side, ctx.bb[spin_key], neighbours(ctx, idx), ranges)
 
 
@@ -170,7 +215,7 @@ def steer_rows(
     reach = np.float64(CONTACT_RADII) * np.float64(ctx.hardware.body_radius)
     touching = mask & (ranges < reach)
     blocked = np.asarray(ctx.senses.obstacle_ahead[idx], dtype=bool)
-    busy = touching.any(axis=1) | blocked
+    busy = row_any(touching) | blocked
     out = np.array(want, dtype=np.float64)
     b = np.flatnonzero(busy)
     if len(b) == 0:
@@ -179,9 +224,11 @@ def steer_rows(
     rows = idx[b]
     spun = memory[rows].astype(np.float64)
     memory[idx] = 0
-    bearing_b = np.asarray(ctx.radio.bearing[rows] if bearings is None else bearings[b], dtype=np.float64)
+    bearing_b = np.asarray(
+        rows_of(ctx.radio.bearing, rows) if bearings is None else rows_of(bearings, b), dtype=np.float64
+    )
     out[b], spin = _steer(
-        np.float64(ctx.hardware.max_turn), out[b], side[b], touching[b], blocked[b], bearing_b, spun
+        np.float64(ctx.hardware.max_turn), out[b], side[b], rows_of(touching, b), blocked[b], bearing_b, spun
     )
     memory[rows] = spin.astype(memory.dtype)
     return out

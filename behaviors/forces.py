@@ -34,6 +34,7 @@ from ._util import (
     neighbours,
     require_role,
     require_signal,
+    rows_of,
     sent,
     spring_sums,
     verdict,
@@ -78,9 +79,9 @@ class SpringForce(Node):
             for role in p.roles:
                 allowed |= roles == ctx.role_code(role)
             mask &= allowed
-        rx = np.asarray(ctx.radio.rel_x[idx], dtype=np.float64)
-        ry = np.asarray(ctx.radio.rel_y[idx], dtype=np.float64)
-        r = np.asarray(ctx.radio.range[idx], dtype=np.float64)
+        rx = np.asarray(rows_of(ctx.radio.rel_x, idx), dtype=np.float64)
+        ry = np.asarray(rows_of(ctx.radio.rel_y, idx), dtype=np.float64)
+        r = np.asarray(rows_of(ctx.radio.range, idx), dtype=np.float64)
         mask &= r > 0  # a neighbour at zero range has no direction
         a_rc = np.float64(p.a) / np.float64(ctx.hardware.comm_range)
         fx, fy = spring_sums(mask, r, rx, ry, a_rc, np.float64(p.b))

@@ -33,7 +33,7 @@ from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, register
 
 from ._relative import relative_links
-from ._util import neighbours, sent, spring_sums
+from ._util import neighbours, rows_of, sent, spring_sums
 
 
 def _all_rows(idx: IndexArray, rows: int) -> bool:
@@ -78,7 +78,7 @@ class LineSpring(Node):
         p = self.params
         mask = neighbours(ctx, idx)
         every = _all_rows(idx, len(ctx.radio.range))
-        r = np.asarray(ctx.radio.range if every else ctx.radio.range[idx], dtype=np.float64)
+        r = np.asarray(ctx.radio.range if every else rows_of(ctx.radio.range, idx), dtype=np.float64)
         mask &= r > 0  # a neighbour at zero range has no direction
         blockers = mask.copy()
         if p.pullers_apart:
@@ -90,8 +90,8 @@ class LineSpring(Node):
             ranked = np.sort(np.where(mask, r, np.inf), axis=1)
             kth = ranked[:, p.nearest - 1 : p.nearest]
             mask &= r <= kth
-        rx = np.asarray(ctx.radio.rel_x if every else ctx.radio.rel_x[idx], dtype=np.float64)
-        ry = np.asarray(ctx.radio.rel_y if every else ctx.radio.rel_y[idx], dtype=np.float64)
+        rx = np.asarray(ctx.radio.rel_x if every else rows_of(ctx.radio.rel_x, idx), dtype=np.float64)
+        ry = np.asarray(ctx.radio.rel_y if every else rows_of(ctx.radio.rel_y, idx), dtype=np.float64)
         if p.relative:
             # j is blocked when some heard k is nearer than j both to the robot and to j.
             mask = relative_links(mask, blockers, r, rx, ry)

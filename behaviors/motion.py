@@ -18,7 +18,18 @@ from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 
-from ._util import SPIN_SPEC, constant, neighbours, require_signal, row_count, sent, steer_rows
+from ._util import (
+    SPIN_SPEC,
+    constant,
+    fill_outside,
+    neighbours,
+    require_signal,
+    row_any,
+    row_count,
+    rows_of,
+    sent,
+    steer_rows,
+)
 
 HALF_PI = np.float64(np.pi / 2)
 PI = np.float64(np.pi)
@@ -156,7 +167,7 @@ class FollowGradient(Node):
         mask = neighbours(ctx, idx)
         values = sent(ctx, idx, p.signal)
         useful = mask & (values > 0)
-        hears = useful.any(axis=1)
+        hears = row_any(useful)
         arrived = ctx.bb[p.signal][idx] == 1
         move = hears & ~arrived
         out = np.add(hears, status.FAILURE, dtype=np.int8)  # RUNNING if it hears a value, else FAILURE
@@ -168,12 +179,12 @@ class FollowGradient(Node):
             every = len(mv) == len(idx)
             rows = idx if every else idx[mv]
             if not every:
-                mask, useful, values = mask[mv], useful[mv], values[mv]
-            ranges = np.asarray(ctx.radio.range[rows], dtype=np.float64)
-            bearings = np.asarray(ctx.radio.bearing[rows], dtype=np.float64)
+                mask, useful, values = rows_of(mask, mv), rows_of(useful, mv), rows_of(values, mv)
+            ranges = np.asarray(rows_of(ctx.radio.range, rows), dtype=np.float64)
+            bearings = np.asarray(rows_of(ctx.radio.bearing, rows), dtype=np.float64)
             # the target: the nearest of the neighbours heard with the least non-zero value
-            vals = np.where(useful, values, _UNHEARD)
-            nearest = np.where(vals == vals.min(axis=1, keepdims=True), ranges, np.inf).argmin(axis=1)
+            vals = fill_outside(useful, values, _UNHEARD)
+            nearest = fill_outside(vals == vals.min(axis=1, keepdims=True), ranges, np.inf).argmin(axis=1)
             pick = np.arange(len(rows))
             dist = ranges[pick, nearest]
             bearing = bearings[pick, nearest]

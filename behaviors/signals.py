@@ -15,7 +15,7 @@ from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 
-from ._util import constant, neighbours, require_signal, sent, verdict
+from ._util import constant, neighbours, require_signal, row_any, sent, verdict
 
 
 @register
@@ -93,7 +93,7 @@ class HearsSignal(Node):
         require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict((neighbours(ctx, idx) & (sent(ctx, idx, self.params.signal) != 0)).any(axis=1))
+        return verdict(row_any(neighbours(ctx, idx) & (sent(ctx, idx, self.params.signal) != 0)))
 
 
 @register
