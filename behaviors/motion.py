@@ -97,8 +97,7 @@ class RandomWalk(Node):
         hw_turn = np.float64(ctx.hardware.max_turn)
         memory = ctx.bb[RANDOM_WALK_TURN]
         turn = memory[idx].astype(np.float64)
-        u_new = ctx.uniform(self.stream, idx, 0)
-        u_angle = ctx.uniform(self.stream, idx, 1)
+        u_new, u_angle = ctx.uniforms(self.stream, idx, (0, 1))
         turn = np.where(u_new < p.turn_chance, (2.0 * u_angle - 1.0) * np.float64(p.max_angle), turn)
 
         # Free: ask for at most max_turn, which the world turns in one step at full speed, and keep

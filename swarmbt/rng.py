@@ -13,6 +13,7 @@ Never use Python's ``random`` or ``np.random``'s global state anywhere in the si
 from __future__ import annotations
 
 import zlib
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,30 +31,58 @@ def stream_id(name: str) -> int:
 
 
 def _mix(x: NDArray[np.uint64]) -> NDArray[np.uint64]:
-    x = x ^ (x >> _S30)
-    x = x * _M1
-    x = x ^ (x >> _S27)
-    x = x * _M2
-    return x ^ (x >> _S31)
+    """splitmix64's finaliser, in place on ``x`` (a fresh array, or a scalar)."""
+    x ^= x >> _S30
+    x *= _M1
+    x ^= x >> _S27
+    x *= _M2
+    x ^= x >> _S31
+    return x
+
+
+def prefix_u64(seed: ArrayLike, step: int, stream: int) -> NDArray[np.uint64]:
+    """The part of :func:`hash_u64` that depends on (seed, step, stream) only.
+
+    Many robots of a world draw from the same stream in the same step: the prefix can then be
+    computed once per world and shared (``finish_u64(prefix[world], robot, draw)``), with the same
+    bits as ``hash_u64``.
+    """
+    with np.errstate(over="ignore"):
+        s = np.asarray(seed, dtype=np.uint64)
+        h = _mix(s * _GOLDEN + np.uint64(0x632BE59BD9B4E019))
+        h = _mix(h ^ (np.uint64(step & 0xFFFFFFFFFFFF) * _GOLDEN))
+        return _mix(h ^ (np.uint64(stream & 0xFFFFFFFF) * _M1))
+
+
+def finish_u64(prefix: ArrayLike, robot: ArrayLike, draw: int = 0) -> NDArray[np.uint64]:
+    """:func:`hash_u64` from a :func:`prefix_u64`; ``prefix`` and ``robot`` broadcast."""
+    return finish_draws_u64(prefix, robot, (draw,))[0]
+
+
+def finish_draws_u64(prefix: ArrayLike, robot: ArrayLike, draws: Sequence[int]) -> list[NDArray[np.uint64]]:
+    """:func:`finish_u64` for several ``draws`` at once, sharing the part that does not depend on
+    the draw."""
+    with np.errstate(over="ignore"):
+        r = np.asarray(robot, dtype=np.uint64)
+        h = _mix(np.asarray(prefix, dtype=np.uint64) ^ ((r + np.uint64(1)) * _M2))
+        return [_mix(h ^ np.uint64(draw & 0xFFFFFFFF)) for draw in draws]
 
 
 def hash_u64(seed: ArrayLike, step: int, stream: int, robot: ArrayLike, draw: int = 0) -> NDArray[np.uint64]:
     """64 random bits per element; ``seed`` and ``robot`` broadcast against each other."""
-    with np.errstate(over="ignore"):
-        s = np.asarray(seed, dtype=np.uint64)
-        r = np.asarray(robot, dtype=np.uint64)
-        h = _mix(s * _GOLDEN + np.uint64(0x632BE59BD9B4E019))
-        h = _mix(h ^ (np.uint64(step & 0xFFFFFFFFFFFF) * _GOLDEN))
-        h = _mix(h ^ (np.uint64(stream & 0xFFFFFFFF) * _M1))
-        h = _mix(h ^ ((r + np.uint64(1)) * _M2))
-        h = _mix(h ^ np.uint64(draw & 0xFFFFFFFF))
-    return h
+    return finish_u64(prefix_u64(seed, step, stream), robot, draw)
+
+
+def to_unit(bits: NDArray[np.uint64]) -> NDArray[np.float64]:
+    """Uniform floats in [0, 1) from 64 random bits each (their top 53)."""
+    out: NDArray[np.float64] = (bits >> _S11).astype(np.float64)
+    out *= _TO_UNIT
+    return out
 
 
 def uniform(seed: ArrayLike, step: int, stream: int, robot: ArrayLike, draw: int = 0) -> NDArray[np.float64]:
     """Uniform floats in [0, 1), one per element of the broadcast of ``seed`` and ``robot``."""
-    bits = hash_u64(seed, step, stream, robot, draw)
-    return (bits >> _S11).astype(np.float64) * _TO_UNIT
+    return to_unit(hash_u64(seed, step, stream, robot, draw))
 
 
 def normal(seed: ArrayLike, step: int, stream: int, robot: ArrayLike, draw: int = 0) -> NDArray[np.float64]:

@@ -18,7 +18,7 @@ when ticked for all robots at once (the batched executor).
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -142,8 +142,22 @@ class TickContext:
     signals: Mapping[str, str] = field(default_factory=dict)  # name -> "gradient" | "flood"
 
     def uniform(self, stream: int, idx: IndexArray, draw: int = 0) -> NDArray[np.float64]:
-        """Uniform [0, 1) numbers for robots ``idx``, from this node's ``stream``."""
-        return rng.uniform(self.seeds[self.world_of[idx]], self.step, stream, self.local[idx], draw)
+        """Uniform [0, 1) numbers for robots ``idx``, from this node's ``stream``.
+
+        The same numbers as ``rng.uniform(seed of each robot's world, step, stream, robot, draw)``;
+        when more robots than worlds draw, the part of the hash shared by a world is computed
+        once per world.
+        """
+        return self.uniforms(stream, idx, (draw,))[0]
+
+    def uniforms(self, stream: int, idx: IndexArray, draws: Sequence[int]) -> list[NDArray[np.float64]]:
+        """``[uniform(stream, idx, d) for d in draws]``, sharing the work the draws have in common."""
+        worlds = self.world_of[idx]
+        if len(idx) > len(self.seeds):
+            prefix = rng.prefix_u64(self.seeds, self.step, stream)[worlds]
+        else:
+            prefix = rng.prefix_u64(self.seeds[worlds], self.step, stream)
+        return [rng.to_unit(bits) for bits in rng.finish_draws_u64(prefix, self.local[idx], draws)]
 
     def role_code(self, role: str) -> int:
         """The integer stored in the ``role`` key for ``role``."""
