@@ -189,23 +189,35 @@ def _state_bytes(bb: Blackboard) -> bytes:
 
 
 def _time_ticks(
-    runner: TreeRunner, ctx: TickContext, idx: np.ndarray, saved: dict[str, np.ndarray], ticks: int
-) -> tuple[list[float], list[bytes]]:
-    """Seconds per tick, each from the saved blackboard; and what each tick returned and left behind.
+    runners: dict[ExecutorKind, TreeRunner],
+    ticks: dict[ExecutorKind, int],
+    ctx: TickContext,
+    idx: np.ndarray,
+    saved: dict[str, np.ndarray],
+    rounds: int,
+) -> tuple[dict[ExecutorKind, list[float]], dict[ExecutorKind, list[bytes]]]:
+    """Seconds per tick of each runner, each tick from the saved blackboard; and what each tick
+    returned and left behind.
 
-    One untimed tick first: the py_trees executor builds each robot's tree on its first tick.
+    The executors take turns: ``rounds`` rounds, each a share of every executor's ticks, so that
+    whatever else the machine does meanwhile slows both alike and the ratio stays fair. One
+    untimed tick first: the py_trees executor builds each robot's tree on its first tick.
     """
-    _restore(ctx.bb, saved)
-    runner.tick(ctx, idx)
-    seconds: list[float] = []
-    seen: list[bytes] = []
+    seconds: dict[ExecutorKind, list[float]] = {kind: [] for kind in runners}
+    seen: dict[ExecutorKind, list[bytes]] = {kind: [] for kind in runners}
     clock = time.perf_counter
-    for _ in range(ticks):
+    for runner in runners.values():
         _restore(ctx.bb, saved)
-        t0 = clock()
-        out = runner.tick(ctx, idx)
-        seconds.append(clock() - t0)
-        seen.append(out.tobytes() + _state_bytes(ctx.bb))
+        runner.tick(ctx, idx)
+    for r in range(rounds):
+        for kind, runner in runners.items():
+            share = ticks[kind] * (r + 1) // rounds - ticks[kind] * r // rounds
+            for _ in range(share):
+                _restore(ctx.bb, saved)
+                t0 = clock()
+                out = runner.tick(ctx, idx)
+                seconds[kind].append(clock() - t0)
+                seen[kind].append(out.tobytes() + _state_bytes(ctx.bb))
     return seconds, seen
 
 
@@ -222,10 +234,10 @@ def executor_tree(
     A batched :class:`~swarmbt.sim.Simulation` (seeds 0, 1, …) steps to each checkpoint; there a
     fresh runner of each executor, built for the same rows, ticks the tree for every robot on the
     simulation's last :class:`TickContext`, every tick from the same saved blackboard, so that both
-    executors do exactly the same work. The figure per checkpoint is the median tick; the tree's
-    figure is the mean over checkpoints. The executors' statuses and blackboards are compared tick
-    by tick: a difference raises :class:`SwarmBTError`, since the times would not compare like with
-    like.
+    executors do exactly the same work, taking turns (:func:`_time_ticks`). The figure per
+    checkpoint is the median tick; the tree's figure is the mean over checkpoints. The executors'
+    statuses and blackboards are compared tick by tick: a difference raises
+    :class:`SwarmBTError`, since the times would not compare like with like.
     """
     loaded = case.scenario
     model = loaded.model
@@ -233,6 +245,7 @@ def executor_tree(
     sim = Simulation(model, loaded.trees, list(range(worlds)), steps=10**9)
     idx = np.arange(sim.rows, dtype=np.intp)
     common = min(ticks_batched, ticks_py_trees)
+    ticks: dict[ExecutorKind, int] = {"batched": ticks_batched, "py_trees": ticks_py_trees}
     points: list[dict[str, Any]] = []
     for point in sorted(set(checkpoints)):
         while sim.step_count < point:
@@ -241,13 +254,11 @@ def executor_tree(
         if ctx is None:
             raise SwarmBTError("the executor benchmark needs checkpoints after at least one step")
         saved = _snapshot(sim.bb)
-        ms: dict[str, float] = {}
-        seen: dict[str, list[bytes]] = {}
-        runs: tuple[tuple[ExecutorKind, int], ...] = (("batched", ticks_batched), ("py_trees", ticks_py_trees))
-        for kind, ticks in runs:
-            runner = build_runner(kind, spec, rows=sim.rows, tree_name=case.tree, world=sim.world_info)
-            seconds, seen[kind] = _time_ticks(runner, ctx, idx, saved, ticks)
-            ms[kind] = 1e3 * float(np.median(seconds))
+        runners = {
+            kind: build_runner(kind, spec, rows=sim.rows, tree_name=case.tree, world=sim.world_info) for kind in ticks
+        }
+        seconds, seen = _time_ticks(runners, ticks, ctx, idx, saved, rounds=max(1, common))
+        ms = {kind: 1e3 * float(np.median(seconds[kind])) for kind in ticks}
         _restore(sim.bb, saved)
         if seen["batched"][:common] != seen["py_trees"][:common]:
             raise SwarmBTError(
