@@ -20,17 +20,19 @@ Which path runs depends on the size:
   arrays instead of the n passes of every pair. Those passes are limited by memory traffic, so
   they run in float32, which halves it; float32 decides a link only where its rounding error,
   bounded below, cannot change the answer, and float64 decides the rest (a few links a call).
-* **Scales float32 cannot hold** (coordinates beyond 1e15, or a row whose largest coordinate is
-  below 1e-15) and negative ranges: the same search in float64, :func:`_search_float64`.
+* **Inputs float32 cannot vouch for**: a link or blocker whose range is zero or outside
+  [1e-15, 1e15], or whose offset is longer than its range, and negative ranges: the same search in
+  float64, :func:`_search_float64`. The radio's inputs never are.
 
-Why the float32 test is exact where it decides. Let S be the largest |x|, |y| or range among the
-row's links and blockers, and u = 2**-24 float32's unit roundoff. Rounding the inputs, the
-differences, the squares and the sum moves the squared distance by at most 48·u·S² (< 3e-6·S²),
-and the squared range by at most 5·u·S². A link is declared blocked only if the float32 squared
-distance is below the squared range by more than the band 2e-5·S², and not blocked only if above it
-by more than the band, so the float64 hypot test agrees; between the two, float64 decides. Range
-comparisons need no band: rounding to float32 keeps order, so ``float32(a) < float32(b)`` implies
-``a < b``; ties in float32 are decided in float64.
+Why the float32 test is exact where it decides. Every link and blocker has x² + y² <= r²·(1 + 2e-6)
+(checked), so for a blocker k nearer than a link j all four coordinates are at most
+M = r_j·(1 + 1e-6). With u = 2**-24, float32's unit roundoff, rounding the inputs, the
+differences, the squares and the sum moves the squared distance by at most 48·u·M² (< 3e-6·r_j²),
+and dividing by the float32 squared range adds a few u more. A link is declared blocked only where
+that ratio is below 1 - 2e-5, and not blocked by k only where it is above 1 + 2e-5, so the float64
+hypot test agrees; in between, float64 decides. Range comparisons need no band: rounding to float32
+keeps order, so ``float32(a) < float32(b)`` implies ``a < b``; float32 ties go to float64 too.
+(If k is not nearer than j it cannot block j, and float32 never says it does.)
 """
 
 from __future__ import annotations
@@ -49,8 +51,8 @@ _NOT_BLOCKER = np.array([np.inf, 0.0])  # added to a range: inf for robots that 
 
 # float32 search
 _BELOW, _ABOVE = np.float32(1 - 2e-5), np.float32(1 + 2e-5)  # undecided band around the squared range
-_RANGES = (np.float32(1e-15), np.float32(1e15))  # ranges whose squares float32 holds, band and all
-_CONSISTENT = np.float32(1 + 1e-6)  # |x| and |y| may exceed the range by this factor (rounding)
+_INV_SQUARES = (np.float32(1e-30), np.float32(1e30))  # 1 / range² for ranges in [1e-15, 1e15]
+_CONSISTENT = np.float32(1 + 2e-6)  # (x² + y²) / range² may exceed 1 by this much (rounding)
 _SETTLE_CELLS = 4096  # when (links in question) × n is down to this, settle them all at once
 _KEY_BITS_MAX = 16  # sender indices packed into the low bits of a float32 range (n <= 65536)
 _UNBLOCKER = np.int32(0x7F800000)  # key of a cell that cannot block: +inf read as a float32
@@ -112,15 +114,14 @@ def _search_float32(
     can_block = np.ascontiguousarray(blockers.T)
     x, y, r, inv, d, e = scratch((n, m), 6, "relative32", np.float32)
     key = scratch((n, m), 1, "relative32_key", np.int32)[0]
-    with np.errstate(over="ignore", invalid="ignore"):  # out of float32's range: caught below
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # caught by the check
         np.copyto(x, rel_x.T, casting="same_kind")
         np.copyto(y, rel_y.T, casting="same_kind")
         np.copyto(r, ranges.T, casting="same_kind")
-        if not _fits_float32(todo | can_block, r, x, y, d, e):
-            return None
-    with np.errstate(divide="ignore"):  # a zero range: inf, and then no distance is below it
         np.multiply(r, r, out=inv)
-        np.reciprocal(inv, out=inv)
+        np.reciprocal(inv, out=inv)  # 1 / range², by which squared distances are compared
+        if not _fits_float32(todo | can_block, inv, x, y, d, e):
+            return None
     np.bitwise_and(r.view(np.int32), ~low, out=key)
     key |= np.arange(n, dtype=np.int32)[:, None]
     key |= np.logical_not(can_block).view(np.uint8) * _UNBLOCKER
@@ -184,20 +185,23 @@ def _search_float32(
 
 def _fits_float32(
     cells: NDArray[np.bool_],
-    r: NDArray[np.float32],
+    inv: NDArray[np.float32],
     x: NDArray[np.float32],
     y: NDArray[np.float32],
     buf: NDArray[np.float32],
     buf2: NDArray[np.float32],
 ) -> bool:
-    """Whether float32 may decide for these ``cells``: ranges in [1e-15, 1e15) (or 0) and offsets
-    no longer than their ranges allow (``|x|, |y| <= range``, to within ``_CONSISTENT``), which
-    bounds every rounding error by the range. ``buf`` and ``buf2`` are scratch space."""
-    np.multiply(r, _CONSISTENT, out=buf)
-    ok = np.abs(x, out=buf2) <= buf
-    ok &= np.abs(y, out=buf2) <= buf
-    ok &= r < _RANGES[1]
-    ok &= (r >= _RANGES[0]) | (r == 0)
+    """Whether float32 may decide for these ``cells``, from ``inv`` = 1 / range²: ranges in
+    [1e-15, 1e15] and offsets no longer than their ranges (``x² + y² <= range²``, to within
+    ``_CONSISTENT``), which bounds every rounding error by the range. A zero range, NaN or inf
+    fails. ``buf`` and ``buf2`` are scratch space."""
+    np.multiply(x, x, out=buf)
+    np.multiply(y, y, out=buf2)
+    buf += buf2
+    buf *= inv  # the offset's squared length over the squared range: 1, up to rounding
+    ok = buf <= _CONSISTENT
+    ok &= inv <= _INV_SQUARES[1]
+    ok &= inv >= _INV_SQUARES[0]
     return not (cells & ~ok).any()
 
 

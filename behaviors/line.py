@@ -42,7 +42,7 @@ def _all_rows(idx: IndexArray, rows: int) -> bool:
     The batched executor often ticks the spring for all rows at once (no robot following the food
     gradient); the node only reads the ranges and offsets, so three (rows, n) copies are spared.
     """
-    return len(idx) == rows and (rows == 0 or (int(idx[0]) == 0 and bool((np.diff(idx) == 1).all())))
+    return len(idx) == rows and (rows == 0 or (int(idx[0]) == 0 and np.array_equal(idx, np.arange(rows))))
 
 
 @register
@@ -82,10 +82,11 @@ class LineSpring(Node):
         mask &= r > 0  # a neighbour at zero range has no direction
         blockers = mask.copy()
         if p.pullers_apart:
-            me_puller = ctx.bb["puller"][idx].astype(bool)
-            other_puller = sent(ctx, idx, "puller").astype(bool)
-            mask &= ~(me_puller[:, None] & other_puller)
-            blockers &= ~other_puller
+            not_puller = ~np.asarray(sent(ctx, idx, "puller"), dtype=bool)
+            blockers &= not_puller
+            me = np.flatnonzero(ctx.bb["puller"][idx])  # the few pullers among the rows
+            if len(me):
+                mask[me] &= not_puller[me]
         if p.nearest is not None and p.nearest < mask.shape[1]:
             ranked = np.sort(np.where(mask, r, np.inf), axis=1)
             kth = ranked[:, p.nearest - 1 : p.nearest]
