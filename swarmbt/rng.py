@@ -45,13 +45,23 @@ def prefix_u64(seed: ArrayLike, step: int, stream: int) -> NDArray[np.uint64]:
 
     Many robots of a world draw from the same stream in the same step: the prefix can then be
     computed once per world and shared (``finish_u64(prefix[world], robot, draw)``), with the same
-    bits as ``hash_u64``.
+    bits as ``hash_u64``. It is ``stream_prefix_u64(step_prefix_u64(seed, step), stream)``.
     """
+    return stream_prefix_u64(step_prefix_u64(seed, step), stream)
+
+
+def step_prefix_u64(seed: ArrayLike, step: int) -> NDArray[np.uint64]:
+    """The part of :func:`hash_u64` that depends on (seed, step) only: one per world and step."""
     with np.errstate(over="ignore"):
         s = np.asarray(seed, dtype=np.uint64)
         h = _mix(s * _GOLDEN + np.uint64(0x632BE59BD9B4E019))
-        h = _mix(h ^ (np.uint64(step & 0xFFFFFFFFFFFF) * _GOLDEN))
-        return _mix(h ^ (np.uint64(stream & 0xFFFFFFFF) * _M1))
+        return _mix(h ^ (np.uint64(step & 0xFFFFFFFFFFFF) * _GOLDEN))
+
+
+def stream_prefix_u64(step_prefix: ArrayLike, stream: int) -> NDArray[np.uint64]:
+    """:func:`prefix_u64` from a :func:`step_prefix_u64`."""
+    with np.errstate(over="ignore"):
+        return _mix(np.asarray(step_prefix, dtype=np.uint64) ^ (np.uint64(stream & 0xFFFFFFFF) * _M1))
 
 
 def finish_u64(prefix: ArrayLike, robot: ArrayLike, draw: int = 0) -> NDArray[np.uint64]:

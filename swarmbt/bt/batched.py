@@ -48,6 +48,7 @@ from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, ch
 INVALID, SUCCESS, FAILURE, RUNNING = 0, 1, 2, 3
 _VALID = bytes([SUCCESS, FAILURE, RUNNING])  # bytes.translate(None, _VALID) leaves the bad codes
 _I8 = np.dtype(np.int8)
+_SLICE_ROWS = 256  # from this many rows, telling "all rows" apart pays for its check (measured)
 
 TickFn = Callable[[TickContext, IndexArray], np.ndarray]
 RowsFn = Callable[[TickContext, IndexArray], None]
@@ -86,6 +87,10 @@ class BatchedRunner:
     def __init__(self, spec: TreeSpec, *, rows: int, tree_name: str, world: WorldInfo) -> None:
         self.spec = spec
         self.rows = rows
+        # Every row, in order: the one array object that stands for "all rows", so that a node
+        # ticked for all of them can be told so by identity (``idx is everyone``) and take the
+        # slice paths instead of fancy indexing.
+        self._everyone = np.arange(rows, dtype=np.intp)
         self.tree_name = tree_name
         self._leaves = instantiate_leaves(spec, tree_name=tree_name, world=world)
         self._keys = merge_blackboard_keys(self._leaves)
@@ -121,7 +126,10 @@ class BatchedRunner:
     def tick(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         if len(idx) == 0:
             return np.zeros(0, dtype=np.int8)
-        return np.asarray(self._root_tick(ctx, np.asarray(idx, dtype=np.intp)), dtype=np.int8)
+        idx = np.asarray(idx, dtype=np.intp)
+        if len(idx) == self.rows > _SLICE_ROWS and np.array_equal(idx, self._everyone):
+            idx = self._everyone
+        return np.asarray(self._root_tick(ctx, idx), dtype=np.int8)
 
     def halt(self, ctx: TickContext, idx: IndexArray) -> None:
         idx = np.asarray(idx, dtype=np.intp)
@@ -245,6 +253,7 @@ class BatchedRunner:
 
     def _compile_leaf(self, k: int, node: Node) -> None:
         Sk = self.status[k]
+        everyone = self._everyone
         update = node.update
         init = node.initialise if _has_hook(node, "initialise") else None
         term = node.terminate if _has_hook(node, "terminate") else None
@@ -289,7 +298,10 @@ class BatchedRunner:
                     term(ctx, idx, FAILURE)
                 elif n_failure:
                     term(ctx, idx[out == FAILURE], FAILURE)
-            Sk[idx] = out
+            if idx is everyone:
+                Sk[:] = out
+            else:
+                Sk[idx] = out
             return out
 
         self._tick[k] = tick
@@ -304,6 +316,7 @@ class BatchedRunner:
     def _compile_sequence(self, k: int, memory: bool) -> None:
         kids = self._infos[k].kids
         Sk = self.status[k]
+        everyone = self._everyone
         cur = np.zeros(self.rows, dtype=np.intp)  # the running child (memory)
         ticks = [self._tick[c] for c in kids]
         stop_all = self._invalidator(kids)
@@ -322,7 +335,7 @@ class BatchedRunner:
             return n_running
 
         def tick(ctx: TickContext, idx: IndexArray) -> np.ndarray:
-            s = Sk[idx]
+            s = Sk.copy() if idx is everyone else Sk[idx]
             resumed = s.tobytes().count(RUNNING)
             if resumed < len(idx):
                 stop_all(ctx, idx if resumed == 0 else idx[s != RUNNING])
@@ -338,6 +351,9 @@ class BatchedRunner:
                 if n_success == 0:
                     if after is not None:
                         after(ctx, act)
+                    if act is everyone:
+                        Sk[:] = cs
+                        return Sk.copy()
                     Sk[act] = cs
                     return Sk[idx]
                 going = cs == SUCCESS
@@ -348,7 +364,7 @@ class BatchedRunner:
                 Sk[done] = cs[stopped]
                 act = act[going]
             Sk[act] = SUCCESS
-            return Sk[idx]
+            return Sk.copy() if idx is everyone else Sk[idx]
 
         def tick_memory(ctx: TickContext, idx: IndexArray) -> np.ndarray:
             fresh_start(ctx, idx)
@@ -384,6 +400,7 @@ class BatchedRunner:
     def _compile_selector(self, k: int, memory: bool) -> None:
         kids = self._infos[k].kids
         Sk = self.status[k]
+        everyone = self._everyone
         # The current child: the running one while RUNNING, else the first. int8 so that a
         # byte count tells how many rows already had child j current.
         cur: NDArray[np.signedinteger[Any]] = np.zeros(
@@ -418,7 +435,7 @@ class BatchedRunner:
             cur[done] = j
 
         def tick(ctx: TickContext, idx: IndexArray) -> np.ndarray:
-            s = Sk[idx]
+            s = Sk.copy() if idx is everyone else Sk[idx]
             n_running = s.tobytes().count(RUNNING)
             if n_running < len(idx):
                 cur[idx if n_running == 0 else idx[s != RUNNING]] = 0
@@ -444,14 +461,18 @@ class BatchedRunner:
                         after(ctx, done)
                     elif n_same < len(done):
                         after(ctx, done[c != j])
-                Sk[done] = dst
-                cur[done] = j
+                if done is everyone:
+                    Sk[:] = dst
+                    cur[:] = j
+                else:
+                    Sk[done] = dst
+                    cur[done] = j
                 if n_failure == 0:
-                    return Sk[idx]
+                    return Sk.copy() if idx is everyone else Sk[idx]
                 act = act[failed]
                 j += 1
             Sk[act] = FAILURE
-            return Sk[idx]
+            return Sk.copy() if idx is everyone else Sk[idx]
 
         def tick_memory(ctx: TickContext, idx: IndexArray) -> np.ndarray:
             n_running = fresh_start(ctx, idx)

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -121,8 +122,8 @@ class Radio:
 
     def values(self, key: str, idx: IndexArray) -> np.ndarray:
         """(len(idx), n): the ``key`` value each robot of ``idx`` heard from each sender, 0 if unheard."""
-        sent = self.messages[key][self.world_of[idx]]
-        return np.where(self.heard[idx], sent, np.zeros((), dtype=sent.dtype))
+        sent = np.take(self.messages[key], self.world_of[idx], axis=0)  # whole rows: quicker than [ ]
+        return np.where(np.take(self.heard, idx, axis=0), sent, np.zeros((), dtype=sent.dtype))
 
 
 @dataclass
@@ -154,10 +155,16 @@ class TickContext:
         """``[uniform(stream, idx, d) for d in draws]``, sharing the work the draws have in common."""
         worlds = self.world_of[idx]
         if len(idx) > len(self.seeds):
-            prefix = rng.prefix_u64(self.seeds, self.step, stream)[worlds]
+            prefix = rng.stream_prefix_u64(self.step_keys, stream)[worlds]
         else:
-            prefix = rng.prefix_u64(self.seeds[worlds], self.step, stream)
+            prefix = rng.stream_prefix_u64(self.step_keys[worlds], stream)
         return [rng.to_unit(bits) for bits in rng.finish_draws_u64(prefix, self.local[idx], draws)]
+
+    @cached_property
+    def step_keys(self) -> NDArray[np.uint64]:
+        """Each world's (seed, step) part of the random-number hash (``rng.step_prefix_u64``):
+        the same for every draw of the step, so computed once."""
+        return rng.step_prefix_u64(self.seeds, self.step)
 
     def role_code(self, role: str) -> int:
         """The integer stored in the ``role`` key for ``role``."""
