@@ -93,6 +93,7 @@ def sent(ctx: TickContext, idx: IndexArray, key: str) -> np.ndarray:
 
 
 _BITS = {1: np.int8, 2: np.int16, 4: np.int32, 8: np.int64}
+_BLEND_SIZE = 8192  # from this many elements the bit blend beats np.where
 
 
 def fill_outside(mask: NDArray[np.bool_], values: np.ndarray, fill: float | np.number[Any]) -> np.ndarray:
@@ -103,10 +104,10 @@ def fill_outside(mask: NDArray[np.bool_], values: np.ndarray, fill: float | np.n
     ``((values ^ fill) & -mask) ^ fill``, costs a few array passes and no branches.
     """
     dtype = np.result_type(values, fill)  # the type np.where would give
-    v = np.ascontiguousarray(values, dtype=dtype)
     ints = _BITS.get(dtype.itemsize)
-    if ints is None or dtype.kind not in "iuf" or v.shape != np.shape(mask):
-        return np.where(mask, values, fill)
+    if ints is None or dtype.kind not in "iuf" or np.size(values) < _BLEND_SIZE or np.shape(values) != np.shape(mask):
+        return np.where(mask, values, fill)  # as quick below a few thousand elements (measured)
+    v = np.ascontiguousarray(values, dtype=dtype)
     bits = v.view(ints)
     f = np.asarray(fill, dtype=dtype).view(ints)
     select = np.asarray(mask, dtype=np.bool_).view(np.uint8).astype(ints)

@@ -33,7 +33,7 @@ from swarmbt.bt.context import IndexArray, TickContext
 from swarmbt.bt.node import Node, NodeParams, register
 
 from ._relative import relative_links
-from ._util import neighbours, rows_of, sent, spring_sums
+from ._util import rows_of, sent, spring_sums
 
 
 def _all_rows(idx: IndexArray, rows: int) -> bool:
@@ -76,10 +76,12 @@ class LineSpring(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
-        mask = neighbours(ctx, idx)
         every = _all_rows(idx, len(ctx.radio.range))
         r = np.asarray(ctx.radio.range if every else rows_of(ctx.radio.range, idx), dtype=np.float64)
-        mask &= r > 0  # a neighbour at zero range has no direction
+        heard = np.asarray(ctx.radio.heard if every else rows_of(ctx.radio.heard, idx), dtype=bool)
+        # heard neighbours at a non-zero range (a neighbour at zero range has no direction, and a
+        # robot is at zero range from itself, so this is also `neighbours` without the robot)
+        mask = heard & (r > 0)
         blockers = mask.copy()
         if p.pullers_apart:
             not_puller = ~np.asarray(sent(ctx, idx, "puller"), dtype=bool)

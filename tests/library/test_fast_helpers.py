@@ -31,7 +31,7 @@ RNG = np.random.default_rng(20261212)
     ],
 )
 def test_fill_outside_is_np_where(dtype: type, fill: object) -> None:
-    values = (RNG.normal(size=(257, 19)) * 100).astype(dtype)
+    values = (RNG.normal(size=(600, 19)) * 100).astype(dtype)  # large enough for the bit blend
     if np.dtype(dtype).kind == "f":
         values[RNG.random(values.shape) < 0.05] = -0.0
         values[RNG.random(values.shape) < 0.02] = np.nan
