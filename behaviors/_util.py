@@ -393,12 +393,11 @@ def spring_sums(
     k = a_over_rc - b / np.ravel(ranges)[at]
     row, col = np.divmod(at, n)
     across = col * m + row  # the link's cell in the (n, rows) layout
-    if mask.size * 8 > _FRESH_BYTES:
-        fx, fy = scratch((n, m), 2, "spring")
-        fx.fill(0.0)
-        fy.fill(0.0)
-    else:
-        fx, fy = np.zeros((n, m)), np.zeros((n, m))
-    fx.reshape(-1)[across] = k * np.ravel(rel_x)[at]
-    fy.reshape(-1)[across] = k * np.ravel(rel_y)[at]
-    return column_sum(fx), column_sum(fy)
+    # one (n, rows) array serves both sums in turn: half the memory a tick runs through
+    terms = scratch((n, m), 1, "spring")[0] if mask.size * 8 > _FRESH_BYTES else np.empty((n, m))
+    sums = []
+    for rel in (rel_x, rel_y):
+        terms.fill(0.0)
+        terms.reshape(-1)[across] = k * np.ravel(rel)[at]
+        sums.append(column_sum(terms))
+    return sums[0], sums[1]
