@@ -317,7 +317,7 @@ class Settings:
     world_steps: int = 100  # timed steps of the world-step figures at 100 × 20 (more when smaller)
     checkpoints: tuple[int, ...] = CHECKPOINTS
     ticks_small: tuple[int, int] = (200, 30)  # (batched, py_trees) ticks per checkpoint at 1 world
-    ticks_large: tuple[int, int] = (30, 3)  # (batched, py_trees) ticks per checkpoint, large batch
+    ticks_large: tuple[int, int] = (40, 5)  # (batched, py_trees) ticks per checkpoint, large batch
 
 
 FULL = Settings()

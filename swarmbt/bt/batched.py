@@ -171,6 +171,14 @@ class BatchedRunner:
             m = len(rows)
             if m == everyone:
                 block[:] = INVALID
+            elif 4 * m > 3 * everyone:
+                # most rows: blank all of them and put back the few that are not stopped
+                keep = np.ones(everyone, dtype=bool)
+                keep[rows] = False
+                others = np.flatnonzero(keep)
+                saved = block[:, others]
+                block[:] = INVALID
+                block[:, others] = saved
             elif m > 256 and singles:
                 for Sx in singles:
                     Sx[rows] = INVALID
