@@ -55,7 +55,8 @@ _INV_SQUARES = (np.float32(1e-30), np.float32(1e30))  # 1 / range² for ranges i
 _CONSISTENT = np.float32(1 + 2e-6)  # (x² + y²) / range² may exceed 1 by this much (rounding)
 _SETTLE_CELLS = 4096  # when (links in question) × n is down to this, settle them all at once
 _KEY_BITS_MAX = 16  # sender indices packed into the low bits of a float32 range (n <= 65536)
-_UNBLOCKER = np.int32(0x7F800000)  # key of a cell that cannot block: +inf read as a float32
+_UNBLOCKER = np.int32(0x7F800000)  # ORed into the key of a cell that cannot block: all exponent
+# bits set, so the key reads as inf or NaN, above every finite range, and never makes a link live
 _TRIED = np.int32(0x7FFFFFFF)  # key of a blocker already tried: NaN read as a float32, above all
 
 
