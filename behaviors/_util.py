@@ -123,71 +123,6 @@ def row_sum(values: np.ndarray) -> NDArray[np.float64]:
     return np.add.reduce(np.ascontiguousarray(values, dtype=np.float64), axis=1)
 
 
-def column_sum(values_t: NDArray[np.float64]) -> NDArray[np.float64]:
-    """:func:`row_sum` of ``values_t.T``, bit for bit, from the (n, rows) layout.
-
-    NumPy sums a row of n float64 as ``0.0 + pairwise(row)``: eight partial sums over blocks of
-    eight, added as a tree, then the remainder one by one (halves first above 128). Along a
-    short row its per-row overhead dominates; here each step of that same order is one addition
-    of whole contiguous rows of the transposed array, a handful of calls for any number of robots.
-    The order is checked against NumPy's own, once per n, before it is trusted
-    (:func:`_pairwise_matches`); where it differs, NumPy sums.
-    """
-    n = values_t.shape[0]
-    if not _pairwise_matches(n):
-        return row_sum(values_t.T)
-    out = _pairwise(values_t)
-    out += 0.0  # NumPy starts from the identity: -0.0 becomes +0.0
-    return out
-
-
-def _pairwise(t: NDArray[np.float64]) -> NDArray[np.float64]:
-    n, m = t.shape
-    if n == 0:
-        return np.zeros(m)
-    if n < 8:
-        res = t[0].copy()
-        for i in range(1, n):
-            res += t[i]
-        return res
-    if n <= 128:
-        r = t[0:8].copy()
-        i = 8
-        while i < n - n % 8:
-            r += t[i : i + 8]
-            i += 8
-        pairs = r[0::2] + r[1::2]  # (r0 + r1), (r2 + r3), (r4 + r5), (r6 + r7)
-        quads = pairs[0::2] + pairs[1::2]
-        res = quads[0] + quads[1]
-        while i < n:
-            res += t[i]
-            i += 1
-        return res
-    half = n // 2
-    half -= half % 8
-    return _pairwise(t[:half]) + _pairwise(t[half:])
-
-
-_PAIRWISE_CHECKED: dict[int, bool] = {}
-
-
-def _pairwise_matches(n: int) -> bool:
-    """Whether :func:`_pairwise` sums rows of n exactly as this NumPy does (random magnitudes,
-    zeros of both signs, all-zero rows); remembered per n."""
-    known = _PAIRWISE_CHECKED.get(n)
-    if known is None:
-        gen = np.random.default_rng(n)
-        sample = gen.normal(size=(64, n)) * np.exp(gen.normal(size=(64, n)) * 8)
-        sample[gen.random(sample.shape) < 0.3] = 0.0
-        sample[gen.random(sample.shape) < 0.2] = -0.0
-        sample[:2] = -0.0
-        want = np.add.reduce(sample, axis=1)
-        got = _pairwise(np.ascontiguousarray(sample.T))
-        got += 0.0
-        known = _PAIRWISE_CHECKED[n] = want.tobytes() == got.tobytes()
-    return known
-
-
 _EXACT_COUNT = 1 << 24  # float32 holds every integer up to this exactly
 _PRODUCT_ROWS = 128  # below this many rows NumPy's own sum is quicker than the product (measured)
 
@@ -384,20 +319,16 @@ def spring_sums(
 
     The spring law of the sweeper (F = a·r/r_c − b·r̂, written as k·r). Each link's term is
     computed only where ``mask`` holds (a robot keeps a few links of its n senders) and placed in
-    an otherwise zero array, so the sum runs over exactly the terms, and in exactly the order, of
-    summing ``where(mask, k * rel, 0)`` across the row. The array is (n, rows), the layout in which
-    :func:`column_sum` adds whole rows.
+    an otherwise zero (rows, n) array, so the sum runs over exactly the terms, and in exactly the
+    order, of summing ``where(mask, k * rel, 0)`` across the row. One array serves both sums in
+    turn.
     """
-    m, n = mask.shape
     at = np.flatnonzero(mask)
     k = a_over_rc - b / np.ravel(ranges)[at]
-    row, col = np.divmod(at, n)
-    across = col * m + row  # the link's cell in the (n, rows) layout
-    # one (n, rows) array serves both sums in turn: half the memory a tick runs through
-    terms = scratch((n, m), 1, "spring")[0] if mask.size * 8 > _FRESH_BYTES else np.empty((n, m))
+    terms = scratch(mask.shape, 1, "spring")[0] if mask.size * 8 > _FRESH_BYTES else np.empty(mask.shape)
     sums = []
     for rel in (rel_x, rel_y):
         terms.fill(0.0)
-        terms.reshape(-1)[across] = k * np.ravel(rel)[at]
-        sums.append(column_sum(terms))
+        terms.reshape(-1)[at] = k * np.ravel(rel)[at]
+        sums.append(row_sum(terms))
     return sums[0], sums[1]

@@ -183,8 +183,7 @@ class FollowGradient(Node):
             bearings = np.asarray(rows_of(ctx.radio.bearing, rows), dtype=np.float64)
             # the target: the nearest of the neighbours heard with the least non-zero value
             vals = fill_outside(useful, values, _UNHEARD)
-            least = np.minimum.reduce(np.ascontiguousarray(vals.T), axis=0)  # quicker than along rows
-            nearest = fill_outside(vals == least[:, None], ranges, np.inf).argmin(axis=1)
+            nearest = fill_outside(vals == vals.min(axis=1, keepdims=True), ranges, np.inf).argmin(axis=1)
             pick = np.arange(len(rows))
             dist = ranges[pick, nearest]
             bearing = bearings[pick, nearest]
