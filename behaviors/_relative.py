@@ -335,11 +335,10 @@ def _all_pairs(
     rel_y: NDArray[np.float64],
 ) -> NDArray[np.bool_]:
     """Every (j, k) pair at once, squared distances deciding where sure, ``hypot`` the rest."""
-    with np.errstate(over="ignore"):  # squares beyond float64: caught just below
+    with np.errstate(over="ignore", invalid="ignore"):  # squares beyond float64: caught here
         r2 = ranges * ranges
-    if (mask & ~((r2 > _SQUARED_SAFE[0]) & (r2 < _SQUARED_SAFE[1]))).any():
-        return _every_pair_hypot(mask, blockers, ranges, rel_x, rel_y)
-    with np.errstate(over="ignore", invalid="ignore"):
+        if (mask & ~((r2 > _SQUARED_SAFE[0]) & (r2 < _SQUARED_SAFE[1]))).any():
+            return _every_pair_hypot(mask, blockers, ranges, rel_x, rel_y)
         d = rel_x[:, :, None] - rel_x[:, None, :]
         d *= d
         dy = rel_y[:, :, None] - rel_y[:, None, :]

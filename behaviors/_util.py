@@ -142,8 +142,12 @@ def row_count(mask: np.ndarray) -> NDArray[np.int64]:
 
 
 def row_any(mask: np.ndarray) -> NDArray[np.bool_]:
-    """Whether each row has a true entry (:func:`row_count` > 0, for the same reason)."""
-    return np.asarray(row_count(mask) > 0, dtype=np.bool_)
+    """Whether each row has a true entry: :func:`row_count` > 0 from a hundred rows or so (for the
+    same reason), NumPy's own ``any`` below."""
+    m = np.asarray(mask, dtype=np.bool_)
+    if m.ndim == 2 and m.shape[0] < _PRODUCT_ROWS:
+        return np.asarray(m.any(axis=1), dtype=np.bool_)
+    return np.asarray(row_count(m) > 0, dtype=np.bool_)
 
 
 def verdict(ok: np.ndarray) -> NDArray[np.int8]:
