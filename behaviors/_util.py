@@ -73,9 +73,10 @@ def rows_of(values: np.ndarray, idx: IndexArray) -> np.ndarray:
     """``values[idx]`` for a (rows, n) array: its rows ``idx``, as a new array.
 
     ``take`` copies each row whole, several times faster than fancy indexing's element-wise
-    copy (measured with NumPy 2: 2.5 µs against 20 µs for 2000 rows of 20 booleans).
+    copy (measured with NumPy 2: 2.5 µs against 20 µs for 2000 rows of 20 booleans), and the
+    method is no slower than fancy indexing for a single row either.
     """
-    return np.take(values, idx, axis=0)
+    return values.take(idx, axis=0)
 
 
 def neighbours(ctx: TickContext, idx: IndexArray) -> NDArray[np.bool_]:
