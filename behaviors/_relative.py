@@ -21,8 +21,8 @@ Which path runs depends on the size:
   they run in float32, which halves it; float32 decides a link only where its rounding error,
   bounded below, cannot change the answer, and float64 decides the rest (a few links a call).
 * **Inputs float32 cannot vouch for**: a link or blocker whose range is zero or outside
-  [1e-15, 1e15], or whose offset is longer than its range, and negative ranges: the same search in
-  float64, :func:`_search_float64`. The radio's inputs never are.
+  [1e-15, 1e15], or whose offset is longer than its range, and negative ranges: every pair, a
+  block of rows at a time, :func:`_every_pair_by_blocks`. The radio's inputs never are.
 
 Why the float32 test is exact where it decides. Every link and blocker has x² + y² <= r²·(1 + 2e-6)
 (checked), so for a blocker k nearer than a link j all four coordinates are at most
@@ -43,11 +43,11 @@ from numpy.typing import NDArray
 from ._util import scratch
 
 _ALL_PAIRS = 16384  # up to this many (row, j, k) triples, one pass over every pair costs less
+_ALL_PAIRS_BLOCK = 1 << 20  # (row, j, k) triples per block when float32 declines
 
-# float64 search and the every-pair path: squared distances decide outside a relative 1e-9 band
+# every-pair path: squared distances decide outside a relative 1e-9 band
 _SQUARED_LOW, _SQUARED_HIGH = 1.0 - 1e-9, 1.0 + 1e-9
 _SQUARED_SAFE = (1e-290, 1e290)  # squared ranges far from underflow and overflow
-_NOT_BLOCKER = np.array([np.inf, 0.0])  # added to a range: inf for robots that cannot block
 
 # float32 search
 _BELOW, _ABOVE = np.float32(1 - 2e-5), np.float32(1 + 2e-5)  # undecided band around the squared range
@@ -81,7 +81,7 @@ def relative_links(
         return _all_pairs(mask, b, ranges, rel_x, rel_y)
     out = _search_float32(mask, b, ranges, rel_x, rel_y)
     if out is None:
-        out = _search_float64(mask, b, ranges, rel_x, rel_y)
+        out = _every_pair_by_blocks(mask, b, ranges, rel_x, rel_y)
     return out
 
 
@@ -254,74 +254,26 @@ def _settle(
     return np.asarray(hit.any(axis=1), dtype=np.bool_)
 
 
-# -- many rows, float64 ------------------------------------------------------------------------------
+# -- inputs float32 cannot vouch for: every pair, a block of rows at a time ---------------------------
 
 
-def _search_float64(
+def _every_pair_by_blocks(
     mask: NDArray[np.bool_],
     blockers: NDArray[np.bool_],
     ranges: NDArray[np.float64],
     rel_x: NDArray[np.float64],
     rel_y: NDArray[np.float64],
 ) -> NDArray[np.bool_]:
-    """The search over blockers in float64, for inputs float32 cannot hold.
-
-    Squared distances decide where they lie more than a relative 1e-9 from the squared range,
-    ``hypot`` the rest; ranges whose squares leave float64's safe range take every pair at once.
-    """
+    """:func:`_all_pairs` over blocks of rows small enough that a block's (rows, n, n) arrays stay
+    near ``_ALL_PAIRS_BLOCK`` cells: for the inputs float32 declines, which the radio never
+    produces, so plain and exact matters more than quick."""
     m, n = mask.shape
-    todo = np.ascontiguousarray(mask.T)
-    rr, hi, lo, key, xs, ys, dx, dy = scratch((n, m), 8, "relative64", np.float64)
-    np.copyto(rr, ranges.T)
-    with np.errstate(over="ignore"):  # squares beyond float64: caught just below
-        np.multiply(rr, rr, out=hi)
-    if (todo & ~((hi > _SQUARED_SAFE[0]) & (hi < _SQUARED_SAFE[1]))).any():
-        return _every_pair_hypot(mask, blockers, ranges, rel_x, rel_y)
-    np.multiply(hi, _SQUARED_LOW, out=lo)
-    hi *= _SQUARED_HIGH
-    # the next blocker to try is the nearest one not tried yet (tried ones become inf)
-    _NOT_BLOCKER.take(blockers.T.view(np.uint8), out=key)
-    key += ranges.T
-    np.copyto(xs, rel_x.T)
-    np.copyto(ys, rel_y.T)
-    blocked = np.zeros((n, m), dtype=bool)
-    cols: NDArray[np.intp] | None = None
-    pick = np.arange(m)
-    with np.errstate(over="ignore", invalid="ignore"):  # far-off coordinates square to inf: not nearer
-        for _ in range(n):
-            nearest = np.minimum.reduce(key, axis=0)
-            live = todo & (nearest[None, :] < rr)
-            alive = live.any(axis=0)
-            left = np.count_nonzero(alive)
-            if left == 0:
-                break
-            k = (key == nearest[None, :]).argmax(axis=0)
-            key[k, pick] = np.inf
-            if 2 * left < len(alive):
-                keep = np.flatnonzero(alive)
-                cols = keep if cols is None else cols[keep]
-                live, k = live.take(keep, axis=1), k[keep]
-                key, rr, lo, hi, xs, ys = (a.take(keep, axis=1) for a in (key, rr, lo, hi, xs, ys))
-                pick = np.arange(left)
-            xk, yk = xs[k, pick][None, :], ys[k, pick][None, :]
-            w = len(pick)
-            dist2, dy2 = dx.reshape(-1)[: n * w].reshape(n, w), dy.reshape(-1)[: n * w].reshape(n, w)
-            np.subtract(xs, xk, out=dist2)
-            dist2 *= dist2
-            np.subtract(ys, yk, out=dy2)
-            dy2 *= dy2
-            dist2 += dy2
-            hit = live & (dist2 < lo)
-            unsure = live & (dist2 <= hi)
-            unsure ^= hit
-            if unsure.any():
-                hit |= unsure & (np.hypot(xs - xk, ys - yk) < rr)
-            if cols is None:
-                blocked |= hit
-            else:
-                blocked[:, cols] |= hit
-            todo = live ^ hit
-    return np.ascontiguousarray(mask & ~blocked.T)
+    step = max(1, _ALL_PAIRS_BLOCK // (n * n))
+    out = np.empty_like(mask, dtype=np.bool_)
+    for a in range(0, m, step):
+        rows = slice(a, a + step)
+        out[rows] = _all_pairs(mask[rows], blockers[rows], ranges[rows], rel_x[rows], rel_y[rows])
+    return out
 
 
 # -- a few rows: every pair ----------------------------------------------------------------------------

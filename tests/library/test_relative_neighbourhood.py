@@ -1,7 +1,7 @@
 """The relative-neighbourhood test of ``line_spring``: every path gives the float64 definition.
 
-``relative_links`` picks a path by size and scale -- every pair at once, a float32 search, a float64
-search -- and each must return exactly what the definition (``_every_pair_hypot``) returns, row by
+``relative_links`` picks a path by size and scale -- every pair at once, a float32 search, every pair
+by blocks of rows -- and each must return exactly what the definition (``_every_pair_hypot``) returns, row by
 row, or the two executors (one row at a time, or all rows at once) would build different lines.
 The configurations here are the radio's own kind (offsets of robots in each receiver's frame) and
 the awkward kinds: ties, links right on the boundary of a blocker's reach, zero ranges, offsets
@@ -43,7 +43,7 @@ def every_path(arrays: Arrays) -> dict[str, NDArray[np.bool_]]:
     out = {
         "relative_links": rel.relative_links(*arrays),
         "all_pairs": rel._all_pairs(*arrays),
-        "float64": rel._search_float64(*arrays),
+        "by_blocks": rel._every_pair_by_blocks(*arrays),
     }
     f32 = rel._search_float32(*arrays)
     if f32 is not None:
