@@ -240,6 +240,26 @@ class BatchedRunner:
 
         return stop_running
 
+    def _stopping_halt(self, Sk: np.ndarray, *stoppers: RowsFn) -> RowsFn:
+        """stop(INVALID) of a composite whose subtree has terminate hooks: its children stopped
+        by ``stoppers`` in turn, then its own status."""
+
+        def halt(ctx: TickContext, rows: IndexArray) -> None:
+            for stop in stoppers:
+                stop(ctx, rows)
+            Sk[rows] = INVALID
+
+        return halt
+
+    def _reader(self, Sk: np.ndarray) -> Callable[[IndexArray], np.ndarray]:
+        """``Sk[idx]``, as a copy, by slice when ``idx`` is the canonical all-rows array."""
+        everyone = self._everyone
+
+        def statuses(idx: IndexArray) -> np.ndarray:
+            return Sk.copy() if idx is everyone else Sk[idx]
+
+        return statuses
+
     # -- compiling ---------------------------------------------------------------------------------
 
     def _compile(self, k: int) -> None:
@@ -330,6 +350,7 @@ class BatchedRunner:
         stop_all = self._invalidator(kids)
         assert stop_all is not None
         stop_after = [self._invalidator(kids[j + 1 :]) for j in range(len(kids))]
+        statuses = self._reader(Sk)
 
         def fresh_start(ctx: TickContext, idx: IndexArray) -> int:
             # Not RUNNING: stop every non-INVALID child and start again from the first.
@@ -343,7 +364,7 @@ class BatchedRunner:
             return n_running
 
         def tick(ctx: TickContext, idx: IndexArray) -> np.ndarray:
-            s = Sk.copy() if idx is everyone else Sk[idx]
+            s = statuses(idx)
             resumed = s.tobytes().count(RUNNING)
             if resumed < len(idx):
                 stop_all(ctx, idx if resumed == 0 else idx[s != RUNNING])
@@ -361,9 +382,9 @@ class BatchedRunner:
                         after(ctx, act)
                     if act is everyone:
                         Sk[:] = cs
-                        return Sk.copy()
-                    Sk[act] = cs
-                    return Sk[idx]
+                    else:
+                        Sk[act] = cs
+                    return statuses(idx)
                 going = cs == SUCCESS
                 stopped = ~going
                 done = act[stopped]
@@ -372,7 +393,7 @@ class BatchedRunner:
                 Sk[done] = cs[stopped]
                 act = act[going]
             Sk[act] = SUCCESS
-            return Sk.copy() if idx is everyone else Sk[idx]
+            return statuses(idx)
 
         def tick_memory(ctx: TickContext, idx: IndexArray) -> np.ndarray:
             fresh_start(ctx, idx)
@@ -398,12 +419,7 @@ class BatchedRunner:
 
         self._tick[k] = tick_memory if memory else tick
         if self._infos[k].hooked:
-
-            def halt(ctx: TickContext, rows: IndexArray) -> None:
-                stop_all(ctx, rows)
-                Sk[rows] = INVALID
-
-            self._halt[k] = halt
+            self._halt[k] = self._stopping_halt(Sk, stop_all)
 
     def _compile_selector(self, k: int, memory: bool) -> None:
         kids = self._infos[k].kids
@@ -420,10 +436,10 @@ class BatchedRunner:
         assert stop_all is not None
         stop_after = [self._invalidator(kids[j + 1 :]) for j in range(len(kids))]
         stop_one = [self._invalidator([c]) for c in kids]
-        steps = list(zip(ticks, stop_after, strict=True))
+        statuses = self._reader(Sk)
 
         def fresh_start(ctx: TickContext, idx: IndexArray) -> int:
-            s = Sk[idx]
+            s = statuses(idx)
             n_running = s.tobytes().count(RUNNING)
             if n_running < len(idx):
                 cur[idx if n_running == 0 else idx[s != RUNNING]] = 0
@@ -439,48 +455,30 @@ class BatchedRunner:
                     after(ctx, done)
                 elif n_same < len(done):
                     after(ctx, done[c != j])
-            Sk[done] = dst
-            cur[done] = j
+            if done is everyone:
+                Sk[:] = dst
+                cur[:] = j
+            else:
+                Sk[done] = dst
+                cur[done] = j
 
         def tick(ctx: TickContext, idx: IndexArray) -> np.ndarray:
-            s = Sk.copy() if idx is everyone else Sk[idx]
-            n_running = s.tobytes().count(RUNNING)
-            if n_running < len(idx):
-                cur[idx if n_running == 0 else idx[s != RUNNING]] = 0
+            fresh_start(ctx, idx)
             act = idx
-            j = 0
-            for child_tick, after in steps:
+            for j, child_tick in enumerate(ticks):
                 cs = child_tick(ctx, act)
                 n_failure = cs.tobytes().count(FAILURE)
                 if n_failure == len(act):
-                    j += 1
                     continue
                 if n_failure == 0:
-                    done, dst = act, cs
-                else:
-                    failed = cs == FAILURE
-                    won = ~failed
-                    done, dst = act[won], cs[won]
-                # RUNNING or SUCCESS at child j: if the current child changed, stop those after it.
-                if after is not None:
-                    c = cur[done]
-                    n_same = np.count_nonzero(c == j) if wide else c.tobytes().count(j)
-                    if n_same == 0:
-                        after(ctx, done)
-                    elif n_same < len(done):
-                        after(ctx, done[c != j])
-                if done is everyone:
-                    Sk[:] = dst
-                    cur[:] = j
-                else:
-                    Sk[done] = dst
-                    cur[done] = j
-                if n_failure == 0:
-                    return Sk.copy() if idx is everyone else Sk[idx]
+                    finish(ctx, j, act, cs)
+                    return statuses(idx)
+                failed = cs == FAILURE
+                won = ~failed
+                finish(ctx, j, act[won], cs[won])
                 act = act[failed]
-                j += 1
             Sk[act] = FAILURE
-            return Sk.copy() if idx is everyone else Sk[idx]
+            return statuses(idx)
 
         def tick_memory(ctx: TickContext, idx: IndexArray) -> np.ndarray:
             n_running = fresh_start(ctx, idx)
@@ -504,18 +502,13 @@ class BatchedRunner:
                     alive[pos[won]] = False
                     finish(ctx, j, rows[won], cs[won])
                     if not np.count_nonzero(alive):
-                        return Sk[idx]
+                        return statuses(idx)
             Sk[idx[alive]] = FAILURE
-            return Sk[idx]
+            return statuses(idx)
 
         self._tick[k] = tick_memory if memory else tick
         if self._infos[k].hooked:
-
-            def halt(ctx: TickContext, rows: IndexArray) -> None:
-                stop_all(ctx, rows)
-                Sk[rows] = INVALID
-
-            self._halt[k] = halt
+            self._halt[k] = self._stopping_halt(Sk, stop_all)
 
     def _compile_parallel(self, k: int, spec: CompositeSpec) -> None:
         S, kids = self.status, self._infos[k].kids
@@ -568,13 +561,7 @@ class BatchedRunner:
 
         self._tick[k] = tick
         if self._infos[k].hooked:
-
-            def halt(ctx: TickContext, rows: IndexArray) -> None:
-                stop_running(ctx, rows)
-                stop_all(ctx, rows)
-                Sk[rows] = INVALID
-
-            self._halt[k] = halt
+            self._halt[k] = self._stopping_halt(Sk, stop_running, stop_all)
 
     def _compile_decorator(self, k: int, spec: DecoratorSpec) -> None:
         S, info = self.status, self._infos[k]
