@@ -45,6 +45,19 @@ def _all_rows(idx: IndexArray, rows: int) -> bool:
     return len(idx) == rows and (rows == 0 or (int(idx[0]) == 0 and np.array_equal(idx, np.arange(rows))))
 
 
+_WHOLE = 0.875  # from this share of the rows, work on every row and keep idx's: four copies cost more
+
+
+def _whole(idx: IndexArray, rows: int) -> bool:
+    """Whether to compute the spring for every row instead of copying out the rows of ``idx``.
+
+    Each row's spring depends on that row's readings alone, so computing rows nobody asked for
+    changes nothing for the rest. When nearly every row is ticked (a few robots follow the food
+    gradient instead), the rows not asked for cost less than copying four (rows, n) arrays.
+    """
+    return rows >= 2 and len(idx) >= _WHOLE * rows
+
+
 @register
 class LineSpring(Node):
     """Add the spring a·r/r_c − b·r̂ from the ``nearest`` neighbours heard (all if none); SUCCESS.
@@ -76,7 +89,11 @@ class LineSpring(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
-        every = _all_rows(idx, len(ctx.radio.range))
+        total = len(ctx.radio.range)
+        every = _all_rows(idx, total)
+        asked = idx
+        if not every and _whole(idx, total):
+            idx, every = np.arange(total), True
         r = np.asarray(ctx.radio.range if every else rows_of(ctx.radio.range, idx), dtype=np.float64)
         heard = np.asarray(ctx.radio.heard if every else rows_of(ctx.radio.heard, idx), dtype=bool)
         # heard neighbours at a non-zero range (a neighbour at zero range has no direction, and a
@@ -100,6 +117,8 @@ class LineSpring(Node):
             mask = relative_links(mask, blockers, r, rx, ry)
         a_rc = np.float64(p.a) / np.float64(ctx.hardware.comm_range)
         fx, fy = spring_sums(mask, r, rx, ry, a_rc, np.float64(p.b))
-        ctx.bb["force_x"][idx] += fx
-        ctx.bb["force_y"][idx] += fy
-        return np.full(len(idx), status.SUCCESS, dtype=np.int8)
+        if asked is not idx:  # every row was computed: keep the ones asked for
+            fx, fy = fx[asked], fy[asked]
+        ctx.bb["force_x"][asked] += fx
+        ctx.bb["force_y"][asked] += fy
+        return np.full(len(asked), status.SUCCESS, dtype=np.int8)

@@ -120,3 +120,19 @@ def test_a_puller_never_blocks_a_link() -> None:
     plain.place([(0.6, 0, 0), (0.3, 0, 0), (0, 0, 0)])
     plain.tick()
     assert force(plain, 2) == pytest.approx((0.3 - 0.5, 0.0), abs=1e-12)  # the tip is blocked
+
+
+def test_nearly_all_rows_ticked_computes_every_row_and_keeps_those_asked_for() -> None:
+    # 16 worlds of 12: enough rows for the batch paths (float32 search, lane sums). Ticking all
+    # but a few rows takes the path that computes every row and keeps the ones asked for; the
+    # rows left out must keep their forces untouched.
+    rng = np.random.default_rng(11)
+    params = {"a": 2.5, "b": 0.25, "relative": True, "pullers_apart": True}
+    h = NodeHarness("line_spring", params, robots=12, worlds=16, pullers=2)
+    h.place(np.column_stack([rng.uniform(-0.5, 0.5, (192, 2)), rng.uniform(-3, 3, 192)]))
+    left_out = [3, 17, 40, 41, 190]
+    rows = np.setdiff1d(np.arange(192), left_out)
+    assert_rows_independent(h, rows=rows)
+    h.tick(rows)
+    assert not h.bb["force_x"][left_out].any() and not h.bb["force_y"][left_out].any()
+    assert h.bb["force_x"][rows].any()
