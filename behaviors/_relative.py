@@ -148,7 +148,7 @@ def _search_float32(
             break
         alive = live.any(axis=0)
         left = np.count_nonzero(alive)
-        if 2 * left < len(alive):  # drop the rows that are settled
+        if 4 * left < len(alive):  # drop the settled rows, once three in four are (sooner costs more)
             keep = np.flatnonzero(alive)
             cols = keep if cols is None else cols[keep]
             live, nearest = live.take(keep, axis=1), nearest[keep]
