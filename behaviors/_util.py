@@ -15,6 +15,7 @@ relative-neighbourhood test of ``line_spring`` has a module of its own, :mod:`._
 
 from __future__ import annotations
 
+import functools
 import threading
 from collections.abc import Iterable
 from typing import Any
@@ -262,14 +263,19 @@ def _steer(
     pair = np.concatenate([bearings, np.zeros((k, 1))], axis=1)[rp, jp]
     cb = np.cos(pair)[:, None]
     sb = np.sin(pair)[:, None]
-    first = np.searchsorted(rp, np.arange(k))
+    # Every robot here has a pair; with one each (the common case) the pairs are the robots.
+    single = len(rp) == k
 
     cand = want[:, None] + side[:, None] * _OFFSETS[None, :]
     cand = np.arctan2(np.sin(cand), np.cos(cand))
     motion = np.minimum(np.maximum(cand, -hw_turn), hw_turn)  # np.clip, for bounds that are not 0
     directions = np.concatenate([motion, cand], axis=1)
     # per pair and direction: cos(direction - bearing), the rate the motion closes on that body
-    closing = np.maximum.reduceat(np.cos(directions)[rp] * cb + np.sin(directions)[rp] * sb, first, axis=0)
+    if single:
+        closing = np.cos(directions) * cb + np.sin(directions) * sb
+    else:
+        first = np.searchsorted(rp, np.arange(k))
+        closing = np.maximum.reduceat(np.cos(directions)[rp] * cb + np.sin(directions)[rp] * sb, first, axis=0)
     c = len(_OFFSETS)
 
     # a candidate more than a right angle beyond the world's turn gives no forward speed at all
@@ -324,16 +330,84 @@ def spring_sums(
 
     The spring law of the sweeper (F = a·r/r_c − b·r̂, written as k·r). Each link's term is
     computed only where ``mask`` holds (a robot keeps a few links of its n senders) and placed in
-    an otherwise zero (rows, n) array, so the sum runs over exactly the terms, and in exactly the
-    order, of summing ``where(mask, k * rel, 0)`` across the row. One array serves both sums in
-    turn.
+    an otherwise zero array, so the sum runs over exactly the terms, and in exactly the order, of
+    summing ``where(mask, k * rel, 0)`` across the row (:func:`row_sum`). From a few dozen rows the
+    array is laid out (n, rows) and summed by :func:`lane_sums`, which adds the same numbers in
+    the same order several times faster. One array serves both sums in turn.
     """
+    m, n = mask.shape
     at = np.flatnonzero(mask)
     k = a_over_rc - b / np.ravel(ranges)[at]
-    terms = scratch(mask.shape, 1, "spring")[0] if mask.size * 8 > _FRESH_BYTES else np.empty(mask.shape)
+    lanes = m >= _LANE_ROWS and lanes_match_numpy(n)
+    if lanes:
+        cells, shape = _transposed_cells(m, n).take(at), (n, m)  # each link's cell in (n, rows)
+    else:
+        cells, shape = at, (m, n)
+    big = mask.size * 8 > _FRESH_BYTES
+    terms = scratch(shape, 1, "spring_lanes" if lanes else "spring")[0] if big else np.empty(shape)
     sums = []
     for rel in (rel_x, rel_y):
         terms.fill(0.0)
-        terms.reshape(-1)[at] = k * np.ravel(rel)[at]
-        sums.append(row_sum(terms))
+        terms.reshape(-1)[cells] = k * np.ravel(rel)[at]
+        sums.append(lane_sums(terms) if lanes else row_sum(terms))
     return sums[0], sums[1]
+
+
+_LANE_ROWS = 64  # from this many rows lane_sums beats NumPy's reduction along rows (measured)
+_LANES_CHECKED: dict[int, bool] = {}
+
+
+@functools.lru_cache(maxsize=8)
+def _transposed_cells(m: int, n: int) -> NDArray[np.intp]:
+    """For each flat cell ``row * n + j`` of an (m, n) array, its flat cell ``j * m + row`` in the
+    transposed (n, m) layout: one lookup instead of a division per link (batch sizes repeat)."""
+    cells = np.arange(n * m, dtype=np.intp).reshape(n, m).T.ravel()
+    cells.flags.writeable = False
+    return cells
+
+
+def lane_sums(columns: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``row_sum(columns.T)`` for a C-contiguous (n, rows) array, bit for bit, for 8 <= n <= 128.
+
+    NumPy sums a row of n <= 128 values in eight lanes: lane l adds the values l, l + 8,
+    l + 16, ... of the row's first n - n % 8, in that order; the lanes are combined as
+    ((l0 + l1) + (l2 + l3)) + ((l4 + l5) + (l6 + l7)), and the last n % 8 values are added one by
+    one. Here every addition is one NumPy operation on whole contiguous rows of ``columns``
+    (one number per robot), instead of one short reduction per robot, which is what makes it
+    quick. :func:`lanes_match_numpy` checks that the installed NumPy sums this way.
+    """
+    n = columns.shape[0]
+    full = n - n % 8
+    lanes = columns[0:8] + columns[8:16] if full >= 16 else columns[0:8].copy()
+    for block in range(16, full, 8):
+        lanes += columns[block : block + 8]
+    pairs = lanes[0::2] + lanes[1::2]
+    quads = pairs[0::2] + pairs[1::2]
+    total: NDArray[np.float64] = quads[0] + quads[1]
+    for i in range(full, n):
+        total += columns[i]
+    total += 0.0  # NumPy starts its sum from +0.0: a row of negative zeros sums to +0.0
+    return total
+
+
+def lanes_match_numpy(n: int) -> bool:
+    """Whether :func:`lane_sums` gives NumPy's row sums for rows of ``n`` values (checked once per
+    n, on rows with zeros, negative zeros and magnitudes 1e-13 to 1e13); False outside 8..128.
+
+    The two executors sum a robot's spring differently -- alone by NumPy's reduction, in a batch
+    by ``lane_sums`` -- so they agree only if NumPy adds in the order ``lane_sums`` assumes; a
+    NumPy that does not is simply not given the quick path.
+    """
+    ok = _LANES_CHECKED.get(n)
+    if ok is None:
+        ok = False
+        if 8 <= n <= 128:
+            gen = np.random.default_rng(n)  # test data only: never part of a simulation
+            rows = gen.standard_normal((256, n)) * np.exp(gen.uniform(-30.0, 30.0, (256, n)))
+            rows[gen.random((256, n)) < 0.5] = 0.0
+            rows[gen.random((256, n)) < 0.05] = -0.0
+            rows[:4] = -0.0
+            want = np.add.reduce(rows, axis=1)
+            ok = bool(np.array_equal(want.view(np.int64), lane_sums(np.ascontiguousarray(rows.T)).view(np.int64)))
+        _LANES_CHECKED[n] = ok
+    return ok

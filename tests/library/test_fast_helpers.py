@@ -1,8 +1,9 @@
 """The node library's fast stand-ins for NumPy idioms give exactly what the idioms give.
 
 ``fill_outside`` replaces ``np.where`` with a scalar, ``row_count``/``row_any`` replace sums along
-the neighbour axis, ``rows_of`` replaces fancy row indexing: each is faster, and each must be bit
-for bit the same, since both executors run them and the state digests must not move.
+the neighbour axis, ``rows_of`` replaces fancy row indexing, ``lane_sums`` replaces NumPy's
+reduction along rows in ``spring_sums``: each is faster, and each must be bit for bit the same,
+since both executors run them and the state digests must not move.
 """
 
 from __future__ import annotations
@@ -10,7 +11,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from swarmbt.behaviors._util import fill_outside, row_any, row_count, rows_of
+from swarmbt.behaviors._util import (
+    fill_outside,
+    lane_sums,
+    lanes_match_numpy,
+    row_any,
+    row_count,
+    row_sum,
+    rows_of,
+    spring_sums,
+)
 
 RNG = np.random.default_rng(20261212)
 
@@ -61,3 +71,65 @@ def test_rows_of_is_fancy_indexing() -> None:
     idx = np.array([3, 3, 0, 49, 17], dtype=np.intp)
     assert np.array_equal(rows_of(values, idx), values[idx])
     assert rows_of(values, np.zeros(0, dtype=np.intp)).shape == (0, 9)
+
+
+def _bits(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64).view(np.int64)
+
+
+@pytest.mark.parametrize("n", [8, 9, 15, 16, 20, 23, 24, 40, 64, 127, 128])
+def test_lane_sums_is_numpys_row_sum(n: int) -> None:
+    rows = RNG.standard_normal((300, n)) * np.exp(RNG.uniform(-40.0, 40.0, (300, n)))
+    rows[RNG.random(rows.shape) < 0.6] = 0.0
+    rows[RNG.random(rows.shape) < 0.05] = -0.0
+    rows[:3] = -0.0  # rows of negative zeros only: NumPy's sum keeps the sign
+    assert lanes_match_numpy(n)
+    assert np.array_equal(_bits(lane_sums(np.ascontiguousarray(rows.T))), _bits(row_sum(rows)))
+
+
+@pytest.mark.parametrize("n", [1, 7, 129, 500])
+def test_lane_sums_not_used_outside_eight_to_128(n: int) -> None:
+    assert not lanes_match_numpy(n)
+
+
+@pytest.mark.parametrize("n", [5, 20, 200])
+def test_spring_sums_same_for_a_batch_and_each_row_alone(n: int) -> None:
+    m = 300  # past the lane path's threshold
+    r = RNG.uniform(0.05, 1.0, (m, n))
+    bearing = RNG.uniform(-np.pi, np.pi, (m, n))
+    rx, ry = r * np.cos(bearing), r * np.sin(bearing)
+    mask = RNG.random((m, n)) < 0.3
+    a_rc, b = np.float64(2.5), np.float64(0.25)
+    fx, fy = spring_sums(mask, r, rx, ry, a_rc, b)
+    k = a_rc - b / r
+    assert np.array_equal(_bits(fx), _bits(row_sum(np.where(mask, k * rx, 0.0))))
+    assert np.array_equal(_bits(fy), _bits(row_sum(np.where(mask, k * ry, 0.0))))
+    for i in range(0, m, 37):
+        one = slice(i, i + 1)
+        gx, gy = spring_sums(mask[one], r[one], rx[one], ry[one], a_rc, b)
+        assert _bits(gx)[0] == _bits(fx)[i] and _bits(gy)[0] == _bits(fy)[i]
+
+
+def test_steer_same_for_one_pair_each_and_for_many() -> None:
+    """``_steer`` skips the per-robot maximum when every robot has one pair; a batch mixing robots
+    with one and several pairs must give each robot what it gets alone (the one-pair path)."""
+    from swarmbt.behaviors._util import _steer
+
+    k, n = 60, 9
+    touching = RNG.random((k, n)) < 0.15
+    blocked = RNG.random(k) < 0.2
+    lonely = ~touching.any(axis=1) & ~blocked
+    touching[lonely, RNG.integers(0, n, lonely.sum())] = True  # every robot touches something
+    bearings = RNG.uniform(-np.pi, np.pi, (k, n))
+    want = RNG.uniform(-np.pi, np.pi, k)
+    side = np.where(RNG.random(k) < 0.5, 1.0, -1.0)
+    spun = RNG.choice([-1.0, 0.0, 1.0], k)
+    hw = np.float64(0.4)
+    heading, spin = _steer(hw, want, side, touching, blocked, bearings, spun)
+    singles = 0
+    for i in range(k):
+        one = slice(i, i + 1)
+        h1, s1 = _steer(hw, want[one], side[one], touching[one], blocked[one], bearings[one], spun[one])
+        singles += int(touching[i].sum() + blocked[i]) == 1
+        assert _bits(h1)[0] == _bits(heading)[i] and s1[0] == spin[i]
+    assert 0 < singles < k  # both paths were taken
