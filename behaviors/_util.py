@@ -105,10 +105,12 @@ def fill_outside(mask: NDArray[np.bool_], values: np.ndarray, fill: float | np.n
     heard" that costs about 3 ns an element (130 µs for 2000 × 20); blending the bit patterns,
     ``((values ^ fill) & -mask) ^ fill``, costs a few array passes and no branches.
     """
+    if np.size(values) < _BLEND_SIZE:
+        return np.where(mask, values, fill)  # as quick below a few thousand elements (measured)
     dtype = np.result_type(values, fill)  # the type np.where would give
     ints = _BITS.get(dtype.itemsize)
-    if ints is None or dtype.kind not in "iuf" or np.size(values) < _BLEND_SIZE or np.shape(values) != np.shape(mask):
-        return np.where(mask, values, fill)  # as quick below a few thousand elements (measured)
+    if ints is None or dtype.kind not in "iuf" or np.shape(values) != np.shape(mask):
+        return np.where(mask, values, fill)
     v = np.ascontiguousarray(values, dtype=dtype)
     bits = v.view(ints)
     f = np.asarray(fill, dtype=dtype).view(ints)
@@ -229,15 +231,20 @@ def steer_rows(
     if len(b) == 0:
         memory[idx] = 0
         return out
+    hw_turn = np.float64(ctx.hardware.max_turn)
+    if len(b) == len(idx):  # every robot touches something: no rows to pick out
+        spun = memory[idx].astype(np.float64)
+        every = np.asarray(rows_of(ctx.radio.bearing, idx) if bearings is None else bearings, dtype=np.float64)
+        out, spin = _steer(hw_turn, out, np.asarray(side, dtype=np.float64), touching, blocked, every, spun)
+        memory[idx] = spin.astype(memory.dtype)
+        return out
     rows = idx[b]
     spun = memory[rows].astype(np.float64)
     memory[idx] = 0
     bearing_b = np.asarray(
         rows_of(ctx.radio.bearing, rows) if bearings is None else rows_of(bearings, b), dtype=np.float64
     )
-    out[b], spin = _steer(
-        np.float64(ctx.hardware.max_turn), out[b], side[b], rows_of(touching, b), blocked[b], bearing_b, spun
-    )
+    out[b], spin = _steer(hw_turn, out[b], side[b], rows_of(touching, b), blocked[b], bearing_b, spun)
     memory[rows] = spin.astype(memory.dtype)
     return out
 
@@ -332,24 +339,29 @@ def spring_sums(
     computed only where ``mask`` holds (a robot keeps a few links of its n senders) and placed in
     an otherwise zero array, so the sum runs over exactly the terms, and in exactly the order, of
     summing ``where(mask, k * rel, 0)`` across the row (:func:`row_sum`). From a few dozen rows the
-    array is laid out (n, rows) and summed by :func:`lane_sums`, which adds the same numbers in
-    the same order several times faster. One array serves both sums in turn.
+    terms are laid out (n, 2 × rows), both sums side by side, and summed by :func:`lane_sums`,
+    which adds the same numbers in the same order several times faster.
     """
     m, n = mask.shape
     at = np.flatnonzero(mask)
     k = a_over_rc - b / np.ravel(ranges)[at]
-    lanes = m >= _LANE_ROWS and lanes_match_numpy(n)
-    if lanes:
-        cells, shape = _transposed_cells(m, n).take(at), (n, m)  # each link's cell in (n, rows)
-    else:
-        cells, shape = at, (m, n)
-    big = mask.size * 8 > _FRESH_BYTES
-    terms = scratch(shape, 1, "spring_lanes" if lanes else "spring")[0] if big else np.empty(shape)
+    big = 2 * mask.size * 8 > _FRESH_BYTES
+    if m >= _LANE_ROWS and lanes_match_numpy(n):
+        # both sums at once: x terms in the first m columns of an (n, 2m) array, y terms in the rest
+        cells = _transposed_cells(m, n, 2 * m).take(at)
+        terms = scratch((n, 2 * m), 1, "spring_lanes")[0] if big else np.empty((n, 2 * m))
+        terms.fill(0.0)
+        flat = terms.reshape(-1)
+        flat[cells] = k * np.ravel(rel_x)[at]
+        flat[cells + m] = k * np.ravel(rel_y)[at]
+        both = lane_sums(terms)
+        return both[:m], both[m:]
+    terms = scratch((m, n), 1, "spring")[0] if big else np.empty((m, n))
     sums = []
     for rel in (rel_x, rel_y):
         terms.fill(0.0)
-        terms.reshape(-1)[cells] = k * np.ravel(rel)[at]
-        sums.append(lane_sums(terms) if lanes else row_sum(terms))
+        terms.reshape(-1)[at] = k * np.ravel(rel)[at]
+        sums.append(row_sum(terms))
     return sums[0], sums[1]
 
 
@@ -358,10 +370,10 @@ _LANES_CHECKED: dict[int, bool] = {}
 
 
 @functools.lru_cache(maxsize=8)
-def _transposed_cells(m: int, n: int) -> NDArray[np.intp]:
-    """For each flat cell ``row * n + j`` of an (m, n) array, its flat cell ``j * m + row`` in the
-    transposed (n, m) layout: one lookup instead of a division per link (batch sizes repeat)."""
-    cells = np.arange(n * m, dtype=np.intp).reshape(n, m).T.ravel()
+def _transposed_cells(m: int, n: int, width: int) -> NDArray[np.intp]:
+    """For each flat cell ``row * n + j`` of an (m, n) array, its flat cell ``j * width + row`` in
+    an (n, width) layout: one lookup instead of a division per link (batch sizes repeat)."""
+    cells = np.arange(n * width, dtype=np.intp).reshape(n, width)[:, :m].T.ravel()
     cells.flags.writeable = False
     return cells
 
