@@ -386,11 +386,14 @@ class BatchedRunner:
                         Sk[act] = cs
                     return statuses(idx)
                 going = cs == SUCCESS
-                stopped = ~going
-                done = act[stopped]
                 if after is not None:
-                    after(ctx, done)
-                Sk[done] = cs[stopped]
+                    after(ctx, act[~going])
+                # the rows that stop here get their status; the others get SUCCESS for now, and
+                # their own status when they stop at a later child or come out at the end
+                if act is everyone:
+                    Sk[:] = cs
+                else:
+                    Sk[act] = cs
                 act = act[going]
             Sk[act] = SUCCESS
             return statuses(idx)
