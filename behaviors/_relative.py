@@ -71,7 +71,9 @@ def relative_links(
 
     All arrays are (rows, n): for each row, which of the n senders are links (``mask``) and which
     may block (``blockers``), and each sender's range and offset in the row's frame. The result is
-    the module's definition, row by row; which path computes it changes only the time taken.
+    the module's definition, row by row; which path computes it changes only the time taken (and,
+    for the float32 search, the memory layout: a (rows, n) view of a sender-by-sender array, which
+    is how :func:`._util.spring_sums` reads it quickest).
     """
     m, n = mask.shape
     if m == 0 or n == 0:
@@ -111,7 +113,7 @@ def _search_float32(
     if bits > _KEY_BITS_MAX:
         return None
     low = np.int32((1 << bits) - 1)
-    todo = np.ascontiguousarray(mask.T)
+    todo = first = np.array(mask.T, dtype=np.bool_, order="C")  # a copy: ``first`` becomes the result
     can_block = np.ascontiguousarray(blockers.T)
     x, y, r, inv, d, e = scratch((n, m), 6, "relative32", np.float32)
     key = scratch((n, m), 1, "relative32_key", np.int32)[0]
@@ -181,7 +183,8 @@ def _search_float32(
             senders, at = np.divmod(np.flatnonzero(hit), w)
             blocked[senders, cols[at]] = True
         todo = live ^ hit
-    return np.ascontiguousarray(mask & ~blocked.T)
+    first &= ~blocked
+    return first.T  # (m, n), laid out sender by sender: spring_sums reads it so
 
 
 def _fits_float32(

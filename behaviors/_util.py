@@ -310,7 +310,7 @@ _FRESH_BYTES = 65536  # arrays up to this size are allocated afresh (cheap); lar
 _SCRATCH = threading.local()
 
 
-def scratch(shape: tuple[int, int], count: int, name: str, dtype: type[np.generic] = np.float64) -> list[np.ndarray]:
+def scratch(shape: tuple[int, ...], count: int, name: str, dtype: type[np.generic] = np.float64) -> list[np.ndarray]:
     """``count`` scratch arrays of ``shape`` and ``dtype``, kept per thread under ``name``.
 
     Every caller writes what it reads, so the reuse changes no result; it saves the page faults of
@@ -339,23 +339,30 @@ def spring_sums(
     computed only where ``mask`` holds (a robot keeps a few links of its n senders) and placed in
     an otherwise zero array, so the sum runs over exactly the terms, and in exactly the order, of
     summing ``where(mask, k * rel, 0)`` across the row (:func:`row_sum`). From a few dozen rows the
-    terms are laid out (n, 2 × rows), both sums side by side, and summed by :func:`lane_sums`,
-    which adds the same numbers in the same order several times faster.
+    terms are laid out sender by sender, both sums together, and summed by :func:`lane_sums`,
+    which adds the same numbers in the same order several times faster. A ``mask`` whose
+    transpose is C-contiguous (as :func:`._relative.relative_links` returns it) is read as it lies.
     """
     m, n = mask.shape
-    at = np.flatnonzero(mask)
-    k = a_over_rc - b / np.ravel(ranges)[at]
     big = 2 * mask.size * 8 > _FRESH_BYTES
     if m >= _LANE_ROWS and lanes_match_numpy(n):
-        # both sums at once: x terms in the first m columns of an (n, 2m) array, y terms in the rest
-        cells = _transposed_cells(m, n, 2 * m).take(at)
-        terms = scratch((n, 2 * m), 1, "spring_lanes")[0] if big else np.empty((n, 2 * m))
+        # Both sums at once, laid out (2, n, m): x terms, then y terms, each row one sender.
+        if mask.T.flags.c_contiguous:  # sender-major already (relative_links gives it so)
+            cells = np.flatnonzero(mask.T)
+            at = _transposed_cells(n, m).take(cells)
+        else:
+            at = np.flatnonzero(mask)
+            cells = _transposed_cells(m, n).take(at)
+        k = a_over_rc - b / np.ravel(ranges)[at]
+        terms = scratch((2, n, m), 1, "spring_lanes")[0] if big else np.empty((2, n, m))
         terms.fill(0.0)
         flat = terms.reshape(-1)
         flat[cells] = k * np.ravel(rel_x)[at]
-        flat[cells + m] = k * np.ravel(rel_y)[at]
+        flat[cells + n * m] = k * np.ravel(rel_y)[at]
         both = lane_sums(terms)
-        return both[:m], both[m:]
+        return both[0], both[1]
+    at = np.flatnonzero(mask)
+    k = a_over_rc - b / np.ravel(ranges)[at]
     terms = scratch((m, n), 1, "spring")[0] if big else np.empty((m, n))
     sums = []
     for rel in (rel_x, rel_y):
@@ -370,35 +377,38 @@ _LANES_CHECKED: dict[int, bool] = {}
 
 
 @functools.lru_cache(maxsize=8)
-def _transposed_cells(m: int, n: int, width: int) -> NDArray[np.intp]:
-    """For each flat cell ``row * n + j`` of an (m, n) array, its flat cell ``j * width + row`` in
-    an (n, width) layout: one lookup instead of a division per link (batch sizes repeat)."""
-    cells = np.arange(n * width, dtype=np.intp).reshape(n, width)[:, :m].T.ravel()
+def _transposed_cells(m: int, n: int) -> NDArray[np.intp]:
+    """For each flat cell ``row * n + j`` of an (m, n) array, its flat cell ``j * m + row`` in the
+    transposed (n, m) layout: one lookup instead of a division per link (batch sizes repeat)."""
+    cells = np.arange(n * m, dtype=np.intp).reshape(n, m).T.ravel()
     cells.flags.writeable = False
     return cells
 
 
 def lane_sums(columns: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``row_sum(columns.T)`` for a C-contiguous (n, rows) array, bit for bit, for 8 <= n <= 128.
+    """``row_sum`` of each row of ``columns`` read down its second-last axis, bit for bit, for
+    8 <= n <= 128: for a C-contiguous (n, rows) array, ``row_sum(columns.T)``; for (..., n, rows),
+    the same for each leading index.
 
     NumPy sums a row of n <= 128 values in eight lanes: lane l adds the values l, l + 8,
     l + 16, ... of the row's first n - n % 8, in that order; the lanes are combined as
     ((l0 + l1) + (l2 + l3)) + ((l4 + l5) + (l6 + l7)), and the last n % 8 values are added one by
-    one. Here every addition is one NumPy operation on whole contiguous rows of ``columns``
-    (one number per robot), instead of one short reduction per robot, which is what makes it
-    quick. :func:`lanes_match_numpy` checks that the installed NumPy sums this way.
+    one, to a sum that starts from +0.0. Here every addition is one NumPy operation on whole
+    contiguous rows of ``columns`` (one number per robot), instead of one short reduction per
+    robot, which is what makes it quick. :func:`lanes_match_numpy` checks that the installed
+    NumPy sums this way.
     """
-    n = columns.shape[0]
+    n = columns.shape[-2]
     full = n - n % 8
-    lanes = columns[0:8] + columns[8:16] if full >= 16 else columns[0:8].copy()
+    lanes = columns[..., 0:8, :] + columns[..., 8:16, :] if full >= 16 else columns[..., 0:8, :].copy()
     for block in range(16, full, 8):
-        lanes += columns[block : block + 8]
-    pairs = lanes[0::2] + lanes[1::2]
-    quads = pairs[0::2] + pairs[1::2]
-    total: NDArray[np.float64] = quads[0] + quads[1]
+        lanes += columns[..., block : block + 8, :]
+    pairs = lanes[..., 0::2, :] + lanes[..., 1::2, :]
+    quads = pairs[..., 0::2, :] + pairs[..., 1::2, :]
+    total: NDArray[np.float64] = quads[..., 0, :] + quads[..., 1, :]
     for i in range(full, n):
-        total += columns[i]
-    total += 0.0  # NumPy starts its sum from +0.0: a row of negative zeros sums to +0.0
+        total += columns[..., i, :]
+    total += 0.0  # NumPy starts from +0.0: a row of negative zeros sums to +0.0
     return total
 
 

@@ -108,6 +108,11 @@ def test_spring_sums_same_for_a_batch_and_each_row_alone(n: int) -> None:
         one = slice(i, i + 1)
         gx, gy = spring_sums(mask[one], r[one], rx[one], ry[one], a_rc, b)
         assert _bits(gx)[0] == _bits(fx)[i] and _bits(gy)[0] == _bits(fy)[i]
+    # the same links laid out sender by sender, as relative_links returns them
+    by_sender = np.ascontiguousarray(mask.T).T
+    assert by_sender.flags.f_contiguous and not by_sender.flags.c_contiguous
+    hx, hy = spring_sums(by_sender, r, rx, ry, a_rc, b)
+    assert np.array_equal(_bits(hx), _bits(fx)) and np.array_equal(_bits(hy), _bits(fy))
 
 
 def test_steer_same_for_one_pair_each_and_for_many() -> None:
