@@ -265,9 +265,13 @@ def _steer(
     candidate motions and the 17 candidates -- and a robot's closing is the maximum over its pairs.
     """
     k = len(want)
-    ext = np.concatenate([touching, blocked[:, None]], axis=1)
-    rp, jp = np.nonzero(ext)  # row-major: each robot's pairs are consecutive
-    pair = np.concatenate([bearings, np.zeros((k, 1))], axis=1)[rp, jp]
+    if blocked.any():  # the obstacle ahead is one more body, at bearing 0, after the others
+        ext = np.concatenate([touching, blocked[:, None]], axis=1)
+        rp, jp = np.nonzero(ext)  # row-major: each robot's pairs are consecutive
+        pair = np.concatenate([bearings, np.zeros((k, 1))], axis=1)[rp, jp]
+    else:
+        rp, jp = np.nonzero(touching)
+        pair = bearings[rp, jp]
     cb = np.cos(pair)[:, None]
     sb = np.sin(pair)[:, None]
     # Every robot here has a pair; with one each (the common case) the pairs are the robots.
@@ -298,7 +302,7 @@ def _steer(
 
     turn = np.where(spun != 0, spun, np.where(face >= 0, 1.0, -1.0))
     moves = can_move.any(axis=1)
-    spins = ~moves & can_face.any(axis=1)
+    spins = moves < can_face.any(axis=1)  # cannot move, can face
     # straight behind, on the chosen side: the world turns the robot on the spot by max_turn
     behind = turn * np.float64(np.pi)
     heading = np.where(moves, drive, np.where(spins, behind, squeeze))

@@ -168,7 +168,7 @@ class FollowGradient(Node):
         useful = mask & (values > 0)
         hears = row_any(useful)
         arrived = ctx.bb[p.signal][idx] == 1
-        move = hears & ~arrived
+        move = hears > arrived  # hears a value and has not arrived
         out = np.add(hears, status.FAILURE, dtype=np.int8)  # RUNNING if it hears a value, else FAILURE
         spin = ctx.bb[FOLLOW_SPIN]
         mv = np.flatnonzero(move)
