@@ -138,3 +138,14 @@ def test_steer_same_for_one_pair_each_and_for_many() -> None:
         singles += int(touching[i].sum() + blocked[i]) == 1
         assert _bits(h1)[0] == _bits(heading)[i] and s1[0] == spin[i]
     assert 0 < singles < k  # both paths were taken
+
+
+@pytest.mark.parametrize(("shape", "dtype"), [((20, 2000), np.float32), ((2, 20, 300), np.float64), ((7,), np.int32)])
+def test_scratch_arrays_start_on_a_cache_line(shape: tuple[int, ...], dtype: type) -> None:
+    from swarmbt.behaviors._util import aligned_empty, scratch
+
+    for a in (aligned_empty(shape, dtype), *scratch(shape, 3, f"test-{len(shape)}", dtype)):
+        assert a.shape == shape and a.dtype == dtype and a.flags.c_contiguous and a.flags.writeable
+        assert a.ctypes.data % 64 == 0
+        a[...] = 1  # the whole array is usable memory
+        assert a.reshape(-1).sum() == a.size
