@@ -60,3 +60,19 @@ def test_table_names_every_tree_and_the_targets() -> None:
     out = _run(*TINY[1:]).stdout
     for name in ("gradient", "sweeper", "adaptive_sweeper", "random_walk", "executor_speedup_100x20", "≥ 200×"):
         assert name in out
+
+
+def test_batched_ticks_script_times_every_tree_at_every_checkpoint() -> None:
+    import importlib.util
+    from pathlib import Path
+
+    from swarmbt.bench import CHECKPOINTS
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "batched_ticks.py"
+    spec = importlib.util.spec_from_file_location("batched_ticks", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    trees = module.batched_ticks(worlds=1, ticks=2, robots=6)
+    assert set(trees) == {"gradient", "sweeper", "adaptive_sweeper", "random_walk"}
+    assert all(len(v) == len(CHECKPOINTS) and all(_positive(x) for x in v) for v in trees.values())
