@@ -196,15 +196,18 @@ def _time_ticks(
     saved: dict[str, np.ndarray],
     rounds: int,
 ) -> tuple[dict[ExecutorKind, list[float]], dict[ExecutorKind, list[bytes]]]:
-    """Seconds per tick of each runner, each tick from the saved blackboard; and what each tick
-    returned and left behind.
+    """Seconds per tick of each runner, each tick from the saved blackboard; and what each of the
+    first ``min(ticks)`` ticks returned and left behind (the ticks the executors are compared on).
 
     The executors take turns: ``rounds`` rounds, each a share of every executor's ticks, so that
     whatever else the machine does meanwhile slows both alike and the ratio stays fair. One
-    untimed tick first: the py_trees executor builds each robot's tree on its first tick.
+    untimed tick first: the py_trees executor builds each robot's tree on its first tick. Only
+    the compared ticks' states are kept: copying the whole blackboard after every tick would
+    churn memory between timed ticks, which slowed the batched ones by about 2 % (measured).
     """
     seconds: dict[ExecutorKind, list[float]] = {kind: [] for kind in runners}
     seen: dict[ExecutorKind, list[bytes]] = {kind: [] for kind in runners}
+    compared = min(ticks.values())
     clock = time.perf_counter
     for runner in runners.values():
         _restore(ctx.bb, saved)
@@ -217,7 +220,8 @@ def _time_ticks(
                 t0 = clock()
                 out = runner.tick(ctx, idx)
                 seconds[kind].append(clock() - t0)
-                seen[kind].append(out.tobytes() + _state_bytes(ctx.bb))
+                if len(seen[kind]) < compared:
+                    seen[kind].append(out.tobytes() + _state_bytes(ctx.bb))
     return seconds, seen
 
 

@@ -76,3 +76,54 @@ def test_batched_ticks_script_times_every_tree_at_every_checkpoint() -> None:
     trees = module.batched_ticks(worlds=1, ticks=2, robots=6)
     assert set(trees) == {"gradient", "sweeper", "adaptive_sweeper", "random_walk"}
     assert all(len(v) == len(CHECKPOINTS) and all(_positive(x) for x in v) for v in trees.values())
+
+
+def test_executor_benchmark_is_void_when_the_executors_disagree(monkeypatch: Any) -> None:
+    import numpy as np
+    import pytest
+
+    from swarmbt import bench
+    from swarmbt.errors import SwarmBTError
+
+    real = bench.build_runner
+
+    class Wrong:
+        """A py_trees runner that reports every robot's status one off."""
+
+        def __init__(self, inner: Any) -> None:
+            self.inner = inner
+
+        def tick(self, ctx: Any, idx: Any) -> Any:
+            return np.asarray(self.inner.tick(ctx, idx)) % 3 + 1
+
+    def build(kind: str, *args: Any, **kwargs: Any) -> Any:
+        runner = real(kind, *args, **kwargs)
+        return Wrong(runner) if kind == "py_trees" else runner
+
+    case = next(c for c in bench.paper_tree_cases(robots=6) if c.tree == "random_walk")
+    assert bench.executor_tree(case, 1, checkpoints=(2,), ticks_batched=3, ticks_py_trees=2)["speedup"] > 0
+    monkeypatch.setattr(bench, "build_runner", build)
+    with pytest.raises(SwarmBTError, match="disagree"):
+        bench.executor_tree(case, 1, checkpoints=(2,), ticks_batched=3, ticks_py_trees=2)
+
+
+def test_only_the_compared_ticks_are_kept() -> None:
+    import numpy as np
+
+    from swarmbt import bench
+    from swarmbt.bt.runner import build_runner
+    from swarmbt.sim import Simulation
+
+    case = next(c for c in bench.paper_tree_cases(robots=6) if c.tree == "random_walk")
+    loaded = case.scenario
+    sim = Simulation(loaded.model, loaded.trees, [0], steps=10**9)
+    sim.step()
+    assert sim.last_ctx is not None
+    runners = {kind: build_runner(kind, loaded.trees[case.tree], rows=sim.rows, tree_name=case.tree,
+                                  world=sim.world_info) for kind in ("batched", "py_trees")}
+    saved = bench._snapshot(sim.bb)
+    seconds, seen = bench._time_ticks(runners, {"batched": 7, "py_trees": 3}, sim.last_ctx,
+                                      np.arange(sim.rows), saved, rounds=3)
+    assert [len(seconds[k]) for k in ("batched", "py_trees")] == [7, 3]
+    assert [len(seen[k]) for k in ("batched", "py_trees")] == [3, 3]
+    assert seen["batched"] == seen["py_trees"]
