@@ -80,6 +80,13 @@ def rows_of(values: np.ndarray, idx: IndexArray) -> np.ndarray:
     return values.take(idx, axis=0)
 
 
+def column_at(ctx: TickContext, column: np.ndarray, idx: IndexArray) -> np.ndarray:
+    """``column[idx]`` for a per-robot column (a blackboard key, a sense): the column itself, not
+    a copy, when ``idx`` is every row (:meth:`TickContext.is_every_row`), so read it, never write
+    into it."""
+    return column if ctx.is_every_row(idx) else column[idx]
+
+
 def neighbours(ctx: TickContext, idx: IndexArray) -> NDArray[np.bool_]:
     """(len(idx), n): which senders of its world each robot heard this step, never itself."""
     mask = rows_of(ctx.radio.heard, idx)

@@ -90,7 +90,7 @@ class LineSpring(Node):
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
         total = len(ctx.radio.range)
-        every = _all_rows(idx, total)
+        every = ctx.is_every_row(idx) or _all_rows(idx, total)
         asked = idx
         if not every and _whole(idx, total):
             idx, every = np.arange(total), True

@@ -19,7 +19,7 @@ from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.errors import ScenarioError
 
 from ._conditions import FlagCondition
-from ._util import constant, neighbours, require_role, row_count, sent, verdict
+from ._util import column_at, constant, neighbours, require_role, row_count, sent, verdict
 
 
 @register
@@ -42,7 +42,7 @@ class RoleIs(Node):
         require_role(world, self.params.role, "role")
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(ctx.bb["role"][idx] == ctx.role_code(self.params.role))
+        return verdict(column_at(ctx, ctx.bb["role"], idx) == ctx.role_code(self.params.role))
 
 
 @register
@@ -108,7 +108,10 @@ class SetRole(Node):
         require_role(world, self.params.role, "role")
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        ctx.bb["role"][idx] = ctx.role_code(self.params.role)
+        if ctx.is_every_row(idx):
+            ctx.bb["role"][...] = ctx.role_code(self.params.role)
+        else:
+            ctx.bb["role"][idx] = ctx.role_code(self.params.role)
         return constant(status.SUCCESS, len(idx))
 
 

@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows
 from swarmbt.bt.node import Node, WorldInfo
 from swarmbt.bt.runner import NodeStatusError, instantiate_leaves, merge_blackboard_keys
 from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, children_of, iter_nodes
@@ -90,7 +90,7 @@ class BatchedRunner:
         # Every row, in order: the one array object that stands for "all rows", so that a node
         # ticked for all of them can be told so by identity (``idx is everyone``) and take the
         # slice paths instead of fancy indexing.
-        self._everyone = np.arange(rows, dtype=np.intp)
+        self._everyone = all_rows(rows)
         self.tree_name = tree_name
         self._leaves = instantiate_leaves(spec, tree_name=tree_name, world=world)
         self._keys = merge_blackboard_keys(self._leaves)

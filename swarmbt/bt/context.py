@@ -32,6 +32,24 @@ from swarmbt.scenario.model import SwarmSpec
 
 IndexArray = NDArray[np.intp]
 
+_ALL_ROWS: dict[int, IndexArray] = {}
+
+
+def all_rows(rows: int) -> IndexArray:
+    """The one read-only array ``0 .. rows - 1`` that stands for "every row" of a batch this size.
+
+    The batched executor ticks a tree for every row with this very array, so a node (or
+    :meth:`TickContext.set_motion`) can tell by identity (:meth:`TickContext.is_every_row`) that
+    it may read and write whole columns instead of indexing them. Anything else equal to it is
+    simply indexed: same values, a little slower.
+    """
+    every = _ALL_ROWS.get(rows)
+    if every is None:
+        every = np.arange(rows, dtype=np.intp)
+        every.flags.writeable = False
+        every = _ALL_ROWS.setdefault(rows, every)
+    return every
+
 
 @dataclass(frozen=True)
 class KeySpec:
@@ -170,7 +188,15 @@ class TickContext:
         """The integer stored in the ``role`` key for ``role``."""
         return self.roles.index(role)
 
+    def is_every_row(self, idx: IndexArray) -> bool:
+        """Whether ``idx`` is the batch's :func:`all_rows` array itself (not merely equal to it)."""
+        return idx is _ALL_ROWS.get(len(self.world_of))
+
     def set_motion(self, idx: IndexArray, vx: np.ndarray | float, vy: np.ndarray | float) -> None:
         """Ask robots ``idx`` to move with velocity (vx, vy) m/step in their own frame this step."""
-        self.bb["cmd_x"][idx] = vx
-        self.bb["cmd_y"][idx] = vy
+        if self.is_every_row(idx):
+            self.bb["cmd_x"][...] = vx
+            self.bb["cmd_y"][...] = vy
+        else:
+            self.bb["cmd_x"][idx] = vx
+            self.bb["cmd_y"][idx] = vy
