@@ -11,10 +11,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from swarmbt.bt.context import IndexArray, TickContext
+from swarmbt.bt.context import IndexArray, TickContext, read_rows
 from swarmbt.bt.node import Node, NodeParams
 
-from ._util import column_at, verdict
+from ._util import verdict
 
 
 class SenseCondition(Node):
@@ -27,7 +27,7 @@ class SenseCondition(Node):
         pass
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(column_at(ctx, getattr(ctx.senses, self.sense), idx))
+        return verdict(read_rows(getattr(ctx.senses, self.sense), idx))
 
 
 class FlagCondition(Node):
@@ -40,4 +40,4 @@ class FlagCondition(Node):
         pass
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(column_at(ctx, ctx.bb[self.key], idx))
+        return verdict(read_rows(ctx.bb[self.key], idx))

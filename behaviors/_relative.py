@@ -245,16 +245,29 @@ def _settle(
     dx = rel_x.take(rows, axis=0) - rel_x[rows, senders][:, None]
     dy = rel_y.take(rows, axis=0) - rel_y[rows, senders][:, None]
     with np.errstate(over="ignore", invalid="ignore"):
-        d2 = dx * dx
-        d2 += dy * dy
-        r2 = rj * rj
         nearer = blockers.take(rows, axis=0) & (rk < rj)
-        hit = nearer & (d2 < r2 * _SQUARED_LOW)
-        unsure = nearer & (d2 <= r2 * _SQUARED_HIGH)
-        unsure ^= hit
-        if unsure.any():
-            hit |= unsure & (np.hypot(dx, dy) < rj)
+        hit = _within(dx, dy, rj, rj * rj, nearer)
     return np.asarray(hit.any(axis=1), dtype=np.bool_)
+
+
+def _within(
+    dx: NDArray[np.float64],
+    dy: NDArray[np.float64],
+    r: NDArray[np.float64],
+    r2: NDArray[np.float64],
+    nearer: NDArray[np.bool_],
+) -> NDArray[np.bool_]:
+    """Where ``nearer`` holds and ``hypot(dx, dy) < r`` (``r2`` = r², broadcast alike): squared
+    distances decide outside a relative 1e-9 band around r², ``hypot`` itself inside it, so the
+    answer is the ``hypot`` test's, bit for bit. The float64 core of the every-pair paths."""
+    d2 = dx * dx
+    d2 += dy * dy
+    hit = nearer & (d2 < r2 * _SQUARED_LOW)
+    unsure = nearer & (d2 <= r2 * _SQUARED_HIGH)
+    unsure ^= hit
+    if unsure.any():
+        hit |= unsure & (np.hypot(dx, dy) < r)
+    return hit
 
 
 # -- inputs float32 cannot vouch for: every pair, a block of rows at a time ---------------------------
@@ -294,19 +307,10 @@ def _all_pairs(
         r2 = ranges * ranges
         if (mask & ~((r2 > _SQUARED_SAFE[0]) & (r2 < _SQUARED_SAFE[1]))).any():
             return _every_pair_hypot(mask, blockers, ranges, rel_x, rel_y)
-        d = rel_x[:, :, None] - rel_x[:, None, :]
-        d *= d
+        dx = rel_x[:, :, None] - rel_x[:, None, :]
         dy = rel_y[:, :, None] - rel_y[:, None, :]
-        dy *= dy
-        d += dy
-        r2j = r2[:, :, None]
         nearer = blockers[:, None, :] & (ranges[:, None, :] < ranges[:, :, None])
-        hit = nearer & (d < r2j * _SQUARED_LOW)
-        unsure = nearer & (d <= r2j * _SQUARED_HIGH)
-        unsure ^= hit
-        if unsure.any():
-            djk = np.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
-            hit |= unsure & (djk < ranges[:, :, None])
+        hit = _within(dx, dy, ranges[:, :, None], r2[:, :, None], nearer)
     return mask & ~hit.any(axis=2)
 
 

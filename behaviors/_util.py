@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt import rng
 from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.node import WorldInfo
@@ -78,13 +79,6 @@ def rows_of(values: np.ndarray, idx: IndexArray) -> np.ndarray:
     method is no slower than fancy indexing for a single row either.
     """
     return values.take(idx, axis=0)
-
-
-def column_at(ctx: TickContext, column: np.ndarray, idx: IndexArray) -> np.ndarray:
-    """``column[idx]`` for a per-robot column (a blackboard key, a sense): the column itself, not
-    a copy, when ``idx`` is every row (:meth:`TickContext.is_every_row`), so read it, never write
-    into it."""
-    return column if ctx.is_every_row(idx) else column[idx]
 
 
 def neighbours(ctx: TickContext, idx: IndexArray) -> NDArray[np.bool_]:
@@ -238,21 +232,23 @@ def steer_rows(
     if len(b) == 0:
         memory[idx] = 0
         return out
-    hw_turn = np.float64(ctx.hardware.max_turn)
-    if len(b) == len(idx):  # every robot touches something: no rows to pick out
-        spun = memory[idx].astype(np.float64)
-        every = np.asarray(rows_of(ctx.radio.bearing, idx) if bearings is None else bearings, dtype=np.float64)
-        out, spin = _steer(hw_turn, out, np.asarray(side, dtype=np.float64), touching, blocked, every, spun)
-        memory[idx] = spin.astype(memory.dtype)
-        return out
-    rows = idx[b]
+    every = len(b) == len(idx)  # every robot touches something: no rows to pick out
+    rows = idx if every else idx[b]
     spun = memory[rows].astype(np.float64)
-    memory[idx] = 0
-    bearing_b = np.asarray(
-        rows_of(ctx.radio.bearing, rows) if bearings is None else rows_of(bearings, b), dtype=np.float64
-    )
-    out[b], spin = _steer(hw_turn, out[b], side[b], rows_of(touching, b), blocked[b], bearing_b, spun)
+    busy_want = out
+    if not every:
+        memory[idx] = 0
+        busy_want, side, touching, blocked = out[b], side[b], rows_of(touching, b), blocked[b]
+        if bearings is not None:
+            bearings = rows_of(bearings, b)
+    if bearings is None:
+        bearings = rows_of(ctx.radio.bearing, rows)
+    hw_turn = np.float64(ctx.hardware.max_turn)
+    heading, spin = _steer(hw_turn, busy_want, side, touching, blocked, np.asarray(bearings, dtype=np.float64), spun)
     memory[rows] = spin.astype(memory.dtype)
+    if every:
+        return heading
+    out[b] = heading
     return out
 
 
@@ -403,6 +399,7 @@ def spring_sums(
 
 _LANE_ROWS = 64  # from this many rows lane_sums beats NumPy's reduction along rows (measured)
 _LANES_CHECKED: dict[int, bool] = {}
+_LANES_STREAM = rng.stream_id("lanes_match_numpy")
 
 
 @functools.lru_cache(maxsize=8)
@@ -453,10 +450,13 @@ def lanes_match_numpy(n: int) -> bool:
     if ok is None:
         ok = False
         if 8 <= n <= 128:
-            gen = np.random.default_rng(n)  # test data only: never part of a simulation
-            rows = gen.standard_normal((256, n)) * np.exp(gen.uniform(-30.0, 30.0, (256, n)))
-            rows[gen.random((256, n)) < 0.5] = 0.0
-            rows[gen.random((256, n)) < 0.05] = -0.0
+            # test data from the project's own hash (not any simulation's stream): signed values
+            # of magnitudes 1e-13 to 1e13, half of them zero, some negative zero
+            cell = np.arange(256 * n).reshape(256, n)
+            u = [rng.uniform(n, 0, _LANES_STREAM, cell, draw) for draw in range(4)]
+            rows = (u[0] - 0.5) * np.exp(60.0 * u[1] - 30.0)
+            rows[u[2] < 0.5] = 0.0
+            rows[u[3] < 0.05] = -0.0
             rows[:4] = -0.0
             want = np.add.reduce(rows, axis=1)
             ok = bool(np.array_equal(want.view(np.int64), lane_sums(np.ascontiguousarray(rows.T)).view(np.int64)))

@@ -29,27 +29,18 @@ import numpy as np
 from pydantic import Field
 
 from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, TickContext
+from swarmbt.bt.context import IndexArray, TickContext, all_rows
 from swarmbt.bt.node import Node, NodeParams, register
 
 from ._relative import relative_links
 from ._util import rows_of, sent, spring_sums
 
-
-def _all_rows(idx: IndexArray, rows: int) -> bool:
-    """Whether ``idx`` is every row in order, so that the radio's arrays can be read in place.
-
-    The batched executor often ticks the spring for all rows at once (no robot following the food
-    gradient); the node only reads the ranges and offsets, so three (rows, n) copies are spared.
-    """
-    return len(idx) == rows and (rows == 0 or (int(idx[0]) == 0 and np.array_equal(idx, np.arange(rows))))
-
-
 _WHOLE = 0.875  # from this share of the rows, work on every row and keep idx's: four copies cost more
 
 
 def _whole(idx: IndexArray, rows: int) -> bool:
-    """Whether to compute the spring for every row instead of copying out the rows of ``idx``.
+    """Whether to compute the spring for every row, reading the radio's arrays in place, instead
+    of copying out the rows of ``idx``.
 
     Each row's spring depends on that row's readings alone, so computing rows nobody asked for
     changes nothing for the rest. When nearly every row is ticked (a few robots follow the food
@@ -90,10 +81,10 @@ class LineSpring(Node):
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
         total = len(ctx.radio.range)
-        every = ctx.is_every_row(idx) or _all_rows(idx, total)
+        every = ctx.is_every_row(idx)
         asked = idx
         if not every and _whole(idx, total):
-            idx, every = np.arange(total), True
+            idx, every = all_rows(total), True
         r = np.asarray(ctx.radio.range if every else rows_of(ctx.radio.range, idx), dtype=np.float64)
         heard = np.asarray(ctx.radio.heard if every else rows_of(ctx.radio.heard, idx), dtype=bool)
         # heard neighbours at a non-zero range (a neighbour at zero range has no direction, and a

@@ -15,12 +15,11 @@ import numpy as np
 from pydantic import Field
 
 from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext, read_rows, write_rows
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 
 from ._util import (
     SPIN_SPEC,
-    column_at,
     constant,
     fill_outside,
     neighbours,
@@ -97,8 +96,7 @@ class RandomWalk(Node):
         p = self.params
         hw_turn = np.float64(ctx.hardware.max_turn)
         memory = ctx.bb[RANDOM_WALK_TURN]
-        every = ctx.is_every_row(idx)
-        turn = (memory if every else memory[idx]).astype(np.float64)
+        turn = read_rows(memory, idx).astype(np.float64)
         u_new, u_angle = ctx.uniforms(self.stream, idx, (0, 1))
         turn = np.where(u_new < p.turn_chance, (2.0 * u_angle - 1.0) * np.float64(p.max_angle), turn)
 
@@ -106,7 +104,7 @@ class RandomWalk(Node):
         # the rest of the turn for later (none when it fits: turn - clip(turn) is then 0).
         want = np.minimum(np.maximum(turn, -hw_turn), hw_turn)  # np.clip, for bounds that are not 0
         left = turn - want
-        blocked = np.flatnonzero(column_at(ctx, ctx.senses.obstacle_ahead, idx))
+        blocked = np.flatnonzero(read_rows(ctx.senses.obstacle_ahead, idx))
         if len(blocked):
             # Blocked: ask for the direction straight behind, which the world turns on the spot by
             # max_turn, after a turn of at least a quarter (the one started, else to a random side).
@@ -122,10 +120,7 @@ class RandomWalk(Node):
             rest = t - np.minimum(np.maximum(w, -hw_turn), hw_turn)
             want[blocked] = w
             left[blocked] = np.where(np.sign(rest) == np.sign(t), rest, 0.0)
-        if every:
-            memory[...] = left
-        else:
-            memory[idx] = left
+        write_rows(memory, idx, left)
 
         v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
         ctx.set_motion(idx, v * np.cos(want), v * np.sin(want))
@@ -253,14 +248,14 @@ class MoveAlongForce(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
-        fx = column_at(ctx, ctx.bb["force_x"], idx).astype(np.float64)
-        fy = column_at(ctx, ctx.bb["force_y"], idx).astype(np.float64)
+        fx = read_rows(ctx.bb["force_x"], idx).astype(np.float64)
+        fy = read_rows(ctx.bb["force_y"], idx).astype(np.float64)
         gain = np.float64(p.gain)
         # with no deadband no force is weaker than it (a length is never below 0)
         still = np.sqrt(fx * fx + fy * fy) < np.float64(p.deadband) if p.deadband > 0 else None
         if p.hold_at_nest:
-            touching_nest = np.asarray(column_at(ctx, ctx.senses.at_nest, idx), dtype=bool)
-            hold = touching_nest & ~column_at(ctx, ctx.bb["puller"], idx).astype(bool)
+            touching_nest = np.asarray(read_rows(ctx.senses.at_nest, idx), dtype=bool)
+            hold = touching_nest & ~read_rows(ctx.bb["puller"], idx).astype(bool)
             if p.nest_signal is not None:
                 h = np.flatnonzero(hold)  # only robots that would hold count the crowd at the nest
                 if len(h):

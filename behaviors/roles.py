@@ -14,12 +14,12 @@ import numpy as np
 from pydantic import Field
 
 from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, TickContext
+from swarmbt.bt.context import IndexArray, TickContext, read_rows, write_rows
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.errors import ScenarioError
 
 from ._conditions import FlagCondition
-from ._util import column_at, constant, neighbours, require_role, row_count, sent, verdict
+from ._util import constant, neighbours, require_role, row_count, sent, verdict
 
 
 @register
@@ -42,7 +42,7 @@ class RoleIs(Node):
         require_role(world, self.params.role, "role")
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(column_at(ctx, ctx.bb["role"], idx) == ctx.role_code(self.params.role))
+        return verdict(read_rows(ctx.bb["role"], idx) == ctx.role_code(self.params.role))
 
 
 @register
@@ -108,10 +108,7 @@ class SetRole(Node):
         require_role(world, self.params.role, "role")
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        if ctx.is_every_row(idx):
-            ctx.bb["role"][...] = ctx.role_code(self.params.role)
-        else:
-            ctx.bb["role"][idx] = ctx.role_code(self.params.role)
+        write_rows(ctx.bb["role"], idx, ctx.role_code(self.params.role))
         return constant(status.SUCCESS, len(idx))
 
 

@@ -12,10 +12,10 @@ import numpy as np
 from pydantic import Field
 
 from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, TickContext
+from swarmbt.bt.context import IndexArray, TickContext, read_rows
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 
-from ._util import column_at, constant, neighbours, require_signal, row_any, sent, verdict
+from ._util import constant, neighbours, require_signal, row_any, sent, verdict
 
 
 @register
@@ -39,7 +39,7 @@ class SignalNonzero(Node):
         require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(column_at(ctx, ctx.bb[self.params.signal], idx) != 0)
+        return verdict(read_rows(ctx.bb[self.params.signal], idx) != 0)
 
 
 @register

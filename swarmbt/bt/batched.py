@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows, write_rows
 from swarmbt.bt.node import Node, WorldInfo
 from swarmbt.bt.runner import NodeStatusError, instantiate_leaves, merge_blackboard_keys
 from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, children_of, iter_nodes
@@ -87,9 +87,9 @@ class BatchedRunner:
     def __init__(self, spec: TreeSpec, *, rows: int, tree_name: str, world: WorldInfo) -> None:
         self.spec = spec
         self.rows = rows
-        # Every row, in order: the one array object that stands for "all rows", so that a node
-        # ticked for all of them can be told so by identity (``idx is everyone``) and take the
-        # slice paths instead of fancy indexing.
+        # Every row, in order: the one array object that stands for "all rows" (all_rows), so that
+        # composites and nodes ticked for all of them can tell by identity and write whole
+        # columns (write_rows) instead of indexing them.
         self._everyone = all_rows(rows)
         self.tree_name = tree_name
         self._leaves = instantiate_leaves(spec, tree_name=tree_name, world=world)
@@ -281,7 +281,6 @@ class BatchedRunner:
 
     def _compile_leaf(self, k: int, node: Node) -> None:
         Sk = self.status[k]
-        everyone = self._everyone
         update = node.update
         init = node.initialise if _has_hook(node, "initialise") else None
         term = node.terminate if _has_hook(node, "terminate") else None
@@ -326,10 +325,7 @@ class BatchedRunner:
                     term(ctx, idx, FAILURE)
                 elif n_failure:
                     term(ctx, idx[out == FAILURE], FAILURE)
-            if idx is everyone:
-                Sk[:] = out
-            else:
-                Sk[idx] = out
+            write_rows(Sk, idx, out)
             return out
 
         self._tick[k] = tick
@@ -344,7 +340,6 @@ class BatchedRunner:
     def _compile_sequence(self, k: int, memory: bool) -> None:
         kids = self._infos[k].kids
         Sk = self.status[k]
-        everyone = self._everyone
         cur = np.zeros(self.rows, dtype=np.intp)  # the running child (memory)
         ticks = [self._tick[c] for c in kids]
         stop_all = self._invalidator(kids)
@@ -380,20 +375,14 @@ class BatchedRunner:
                 if n_success == 0:
                     if after is not None:
                         after(ctx, act)
-                    if act is everyone:
-                        Sk[:] = cs
-                    else:
-                        Sk[act] = cs
+                    write_rows(Sk, act, cs)
                     return statuses(idx)
                 going = cs == SUCCESS
                 if after is not None:
                     after(ctx, act[~going])
                 # the rows that stop here get their status; the others get SUCCESS for now, and
                 # their own status when they stop at a later child or come out at the end
-                if act is everyone:
-                    Sk[:] = cs
-                else:
-                    Sk[act] = cs
+                write_rows(Sk, act, cs)
                 act = act[going]
             Sk[act] = SUCCESS
             return statuses(idx)
@@ -427,7 +416,6 @@ class BatchedRunner:
     def _compile_selector(self, k: int, memory: bool) -> None:
         kids = self._infos[k].kids
         Sk = self.status[k]
-        everyone = self._everyone
         # The current child: the running one while RUNNING, else the first. int8 so that a
         # byte count tells how many rows already had child j current.
         cur: NDArray[np.signedinteger[Any]] = np.zeros(
@@ -458,12 +446,8 @@ class BatchedRunner:
                     after(ctx, done)
                 elif n_same < len(done):
                     after(ctx, done[c != j])
-            if done is everyone:
-                Sk[:] = dst
-                cur[:] = j
-            else:
-                Sk[done] = dst
-                cur[done] = j
+            write_rows(Sk, done, dst)
+            write_rows(cur, done, j)
 
         def tick(ctx: TickContext, idx: IndexArray) -> np.ndarray:
             fresh_start(ctx, idx)

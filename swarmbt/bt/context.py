@@ -38,10 +38,10 @@ _ALL_ROWS: dict[int, IndexArray] = {}
 def all_rows(rows: int) -> IndexArray:
     """The one read-only array ``0 .. rows - 1`` that stands for "every row" of a batch this size.
 
-    The batched executor ticks a tree for every row with this very array, so a node (or
-    :meth:`TickContext.set_motion`) can tell by identity (:meth:`TickContext.is_every_row`) that
-    it may read and write whole columns instead of indexing them. Anything else equal to it is
-    simply indexed: same values, a little slower.
+    The batched executor ticks a tree for every row with this very array, so a node can tell by
+    identity (:meth:`TickContext.is_every_row`, :func:`read_rows`, :func:`write_rows`) that it may
+    read and write whole columns instead of indexing them. Anything else equal to it is simply
+    indexed: same values, a little slower.
     """
     every = _ALL_ROWS.get(rows)
     if every is None:
@@ -49,6 +49,20 @@ def all_rows(rows: int) -> IndexArray:
         every.flags.writeable = False
         every = _ALL_ROWS.setdefault(rows, every)
     return every
+
+
+def read_rows(column: np.ndarray, idx: IndexArray) -> np.ndarray:
+    """``column[idx]`` for a per-row column (a blackboard key, a sense); when ``idx`` is
+    ``all_rows(len(column))``, the column itself rather than a copy: read it, never write into it."""
+    return column if idx is _ALL_ROWS.get(len(column)) else column[idx]
+
+
+def write_rows(column: np.ndarray, idx: IndexArray, values: Any) -> None:
+    """``column[idx] = values``, as one whole-column write when ``idx`` is ``all_rows(len(column))``."""
+    if idx is _ALL_ROWS.get(len(column)):
+        column[...] = values
+    else:
+        column[idx] = values
 
 
 @dataclass(frozen=True)
@@ -194,9 +208,5 @@ class TickContext:
 
     def set_motion(self, idx: IndexArray, vx: np.ndarray | float, vy: np.ndarray | float) -> None:
         """Ask robots ``idx`` to move with velocity (vx, vy) m/step in their own frame this step."""
-        if self.is_every_row(idx):
-            self.bb["cmd_x"][...] = vx
-            self.bb["cmd_y"][...] = vy
-        else:
-            self.bb["cmd_x"][idx] = vx
-            self.bb["cmd_y"][idx] = vy
+        write_rows(self.bb["cmd_x"], idx, vx)
+        write_rows(self.bb["cmd_y"], idx, vy)

@@ -6,8 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from swarmbt.behaviors._util import column_at
-from swarmbt.bt.context import KeySpec, all_rows
+from swarmbt.bt.context import KeySpec, all_rows, read_rows, write_rows
 from tests.bt_doubles import blank_context
 
 
@@ -32,9 +31,13 @@ def test_whole_column_paths_give_what_indexing_gives() -> None:
     for key in ("x", "cmd_x", "cmd_y"):
         ctx.bb.declare(key, KeySpec(np.float64, 0.0))
     ctx.bb["x"][:] = np.linspace(0.0, 1.0, 300)
-    assert np.array_equal(column_at(ctx, ctx.bb["x"], every), ctx.bb["x"][plain])
-    assert column_at(ctx, ctx.bb["x"], every) is ctx.bb["x"]  # the column itself: read only
-    vx = np.linspace(-1.0, 1.0, 300)
+    assert np.array_equal(read_rows(ctx.bb["x"], every), ctx.bb["x"][plain])
+    assert read_rows(ctx.bb["x"], every) is ctx.bb["x"]  # the column itself: read only
+    assert read_rows(ctx.bb["x"], plain) is not ctx.bb["x"]
+    col, other = np.zeros(300), np.zeros(300)
+    write_rows(col, every, vx := np.linspace(-1.0, 1.0, 300))
+    write_rows(other, plain, vx)
+    assert np.array_equal(col, other)
     ctx.set_motion(every, vx, 0.5)
     whole = ctx.bb["cmd_x"].copy(), ctx.bb["cmd_y"].copy()
     ctx.bb["cmd_x"][:] = 0.0
