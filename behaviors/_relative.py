@@ -5,7 +5,9 @@ both to the robot and to j::
 
     ranges[k] < ranges[j]  and  hypot(rel_x[j] - rel_x[k], rel_y[j] - rel_y[k]) < ranges[j]
 
-That test, in float64, for every (j, k) pair of a row, defines the result. Every path below returns
+That test, in float64 with ``hypot`` the square root of the sum of squares
+(:func:`swarmbt.pmath.hypot`: libm's own ``hypot`` is not the same to the bit on every machine),
+for every (j, k) pair of a row, defines the result. Every path below returns
 exactly that result, bit for bit: the two executors tick a row alone or all rows at once, and they
 must agree on every link of the sweeper's line.
 
@@ -39,6 +41,8 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+
+from swarmbt import pmath
 
 from ._util import scratch
 
@@ -223,7 +227,7 @@ def _decide(
     jj, cc = np.divmod(cells, unsure.shape[1])
     row, kk = rows[cc], k[cc]
     rj = ranges[row, jj]
-    near = np.hypot(rel_x[row, jj] - rel_x[row, kk], rel_y[row, jj] - rel_y[row, kk])
+    near = pmath.hypot(rel_x[row, jj] - rel_x[row, kk], rel_y[row, jj] - rel_y[row, kk])
     out = np.zeros_like(unsure)
     out.put(cells[(ranges[row, kk] < rj) & (near < rj)], True)
     return out
@@ -266,7 +270,7 @@ def _within(
     unsure = nearer & (d2 <= r2 * _SQUARED_HIGH)
     unsure ^= hit
     if unsure.any():
-        hit |= unsure & (np.hypot(dx, dy) < r)
+        hit |= unsure & (pmath.hypot(dx, dy) < r)
     return hit
 
 
@@ -323,7 +327,7 @@ def _every_pair_hypot(
 ) -> NDArray[np.bool_]:
     """The definition itself, every (j, k) pair in float64 ``hypot``: the reference the other
     paths are tested against, and the path for ranges whose squares float64 cannot hold."""
-    djk = np.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
+    djk = pmath.hypot(rel_x[:, :, None] - rel_x[:, None, :], rel_y[:, :, None] - rel_y[:, None, :])
     dij = ranges[:, :, None]
     blocker = blockers[:, None, :] & (ranges[:, None, :] < dij) & (djk < dij)
     return mask & ~blocker.any(axis=2)

@@ -2,9 +2,9 @@
 
 Every node computes each robot's result from that robot's rows only, and the two executors call a
 node with all rows at once or one row at a time. The helpers here are written so that the result
-for a row is bit-identical either way: reductions over the neighbour axis run on C-contiguous
-copies (NumPy's pairwise summation depends on memory layout), and a robot never counts itself as a
-neighbour even if a radio model forgets to mask the diagonal.
+for a row is bit-identical either way -- and on every machine: sums over the neighbour axis run in
+one fixed order (:func:`swarmbt.pmath.row_sums`), angles go through :mod:`swarmbt.pmath` -- and
+a robot never counts itself as a neighbour even if a radio model forgets to mask the diagonal.
 
 They are also where the node library spends its time, so they are written for few NumPy calls per
 node (at 20 robots a call costs about as much as its arithmetic) and no (rows, n, n) temporaries
@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt import rng
+from swarmbt import pmath
 from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.node import WorldInfo
@@ -124,26 +124,34 @@ def fill_outside(mask: NDArray[np.bool_], values: np.ndarray, fill: float | np.n
 
 
 def row_sum(values: np.ndarray) -> NDArray[np.float64]:
-    """Sum over the neighbour axis, the same for a row whether it is ticked alone or in a batch."""
-    return np.add.reduce(np.ascontiguousarray(values, dtype=np.float64), axis=1)
+    """Sum over the neighbour axis in one fixed order (:func:`swarmbt.pmath.row_sums`): the same
+    for a row whether it is ticked alone or in a batch, and on every machine."""
+    return pmath.row_sums(values)
 
 
-_EXACT_COUNT = 1 << 24  # float32 holds every integer up to this exactly
 _PRODUCT_ROWS = 128  # below this many rows NumPy's own sum is quicker than the product (measured)
+_PRODUCT_N = 256  # the product counts in uint8: at most 255 per row
 
 
 def row_count(mask: np.ndarray) -> NDArray[np.int64]:
     """Number of true entries per row.
 
-    From a hundred rows or so, a float32 matrix-vector product with a vector of ones: the counts
-    are small integers, which float32 sums exactly in any order, and the product is several times
-    faster than NumPy's sum along a short axis (2000 rows of 20: 9 µs against 41 µs).
+    From a hundred rows or so, an integer matrix-vector product with a vector of ones: NumPy's own
+    integer loop (never BLAS, whose kernels differ from CPU to CPU), exact, and about half the
+    time of NumPy's sum along a short axis (2000 rows of 20: 44 µs against 71 µs).
     """
     m = np.asarray(mask, dtype=np.bool_)
-    if m.ndim != 2 or m.shape[0] < _PRODUCT_ROWS or m.shape[1] >= _EXACT_COUNT:
+    if m.ndim != 2 or m.shape[0] < _PRODUCT_ROWS or m.shape[1] >= _PRODUCT_N:
         return np.add.reduce(m, axis=-1, dtype=np.int64)
-    ones = np.ones(m.shape[1], dtype=np.float32)
-    return (m.view(np.uint8).astype(np.float32) @ ones).astype(np.int64)
+    ones = _ones_u8(m.shape[1])
+    return (m.view(np.uint8) @ ones).astype(np.int64)
+
+
+@functools.lru_cache(maxsize=8)
+def _ones_u8(n: int) -> NDArray[np.uint8]:
+    ones = np.ones(n, dtype=np.uint8)
+    ones.flags.writeable = False
+    return ones
 
 
 def row_any(mask: np.ndarray) -> NDArray[np.bool_]:
@@ -167,13 +175,6 @@ def constant(code: np.int8, m: int) -> NDArray[np.int8]:
     out = np.empty(m, dtype=np.int8)
     out.fill(code)
     return out
-
-
-def rotate(x: np.ndarray, y: np.ndarray, angle: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Rotate vectors (x, y) anticlockwise by ``angle`` radians, elementwise."""
-    c = np.cos(angle)
-    s = np.sin(angle)
-    return c * x - s * y, s * x + c * y
 
 
 CONTACT_RADII = 3.0
@@ -275,25 +276,27 @@ def _steer(
     else:
         rp, jp = np.nonzero(touching)
         pair = bearings[rp, jp]
-    cb = np.cos(pair)[:, None]
-    sb = np.sin(pair)[:, None]
+    sb, cb = pmath.sincos(pair)
+    sb, cb = sb[:, None], cb[:, None]
     # Every robot here has a pair; with one each (the common case) the pairs are the robots.
     single = len(rp) == k
 
     cand = want[:, None] + side[:, None] * _OFFSETS[None, :]
-    cand = np.arctan2(np.sin(cand), np.cos(cand))
+    cand = pmath.wrap_angle(cand)
     motion = np.minimum(np.maximum(cand, -hw_turn), hw_turn)  # np.clip, for bounds that are not 0
     directions = np.concatenate([motion, cand], axis=1)
+    sin_d, cos_d = pmath.sincos(directions)
     # per pair and direction: cos(direction - bearing), the rate the motion closes on that body
     if single:
-        closing = np.cos(directions) * cb + np.sin(directions) * sb
+        closing = cos_d * cb + sin_d * sb
     else:
         first = np.searchsorted(rp, np.arange(k))
-        closing = np.maximum.reduceat(np.cos(directions)[rp] * cb + np.sin(directions)[rp] * sb, first, axis=0)
+        closing = np.maximum.reduceat(cos_d[rp] * cb + sin_d[rp] * sb, first, axis=0)
     c = len(_OFFSETS)
 
-    # a candidate more than a right angle beyond the world's turn gives no forward speed at all
-    drives = np.cos(cand - motion) > 1e-9
+    # a candidate more than a right angle beyond the world's turn gives no forward speed at all:
+    # cos(cand − motion), from the cosines and sines already at hand
+    drives = cos_d[:, c:] * cos_d[:, :c] + sin_d[:, c:] * sin_d[:, :c] > 1e-9
     move_closing = np.where(drives, closing[:, :c], 2.0)
     can_move = move_closing <= 1e-9
     can_face = closing[:, c:] <= 1e-9
@@ -364,13 +367,13 @@ def spring_sums(
     computed only where ``mask`` holds (a robot keeps a few links of its n senders) and placed in
     an otherwise zero array, so the sum runs over exactly the terms, and in exactly the order, of
     summing ``where(mask, k * rel, 0)`` across the row (:func:`row_sum`). From a few dozen rows the
-    terms are laid out sender by sender, both sums together, and summed by :func:`lane_sums`,
-    which adds the same numbers in the same order several times faster. A ``mask`` whose
+    terms are laid out sender by sender, both sums together, and summed down that layout by
+    :func:`swarmbt.pmath.column_sums`: the same numbers in the same order, several times faster. A ``mask`` whose
     transpose is C-contiguous (as :func:`._relative.relative_links` returns it) is read as it lies.
     """
     m, n = mask.shape
     big = 2 * mask.size * 8 > _FRESH_BYTES
-    if m >= _LANE_ROWS and lanes_match_numpy(n):
+    if m >= _LANE_ROWS:
         # Both sums at once, laid out (2, n, m): x terms, then y terms, each row one sender.
         if mask.T.flags.c_contiguous:  # sender-major already (relative_links gives it so)
             cells = np.flatnonzero(mask.T)
@@ -384,7 +387,7 @@ def spring_sums(
         flat = terms.reshape(-1)
         flat[cells] = k * np.ravel(rel_x)[at]
         flat[cells + n * m] = k * np.ravel(rel_y)[at]
-        both = lane_sums(terms)
+        both = pmath.column_sums(terms)
         return both[0], both[1]
     at = np.flatnonzero(mask)
     k = a_over_rc - b / np.ravel(ranges)[at]
@@ -397,9 +400,7 @@ def spring_sums(
     return sums[0], sums[1]
 
 
-_LANE_ROWS = 64  # from this many rows lane_sums beats NumPy's reduction along rows (measured)
-_LANES_CHECKED: dict[int, bool] = {}
-_LANES_STREAM = rng.stream_id("lanes_match_numpy")
+_LANE_ROWS = 64  # from this many rows the sender-by-sender layout is the quicker (measured)
 
 
 @functools.lru_cache(maxsize=8)
@@ -409,56 +410,3 @@ def _transposed_cells(m: int, n: int) -> NDArray[np.intp]:
     cells = np.arange(n * m, dtype=np.intp).reshape(n, m).T.ravel()
     cells.flags.writeable = False
     return cells
-
-
-def lane_sums(columns: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``row_sum`` of each row of ``columns`` read down its second-last axis, bit for bit, for
-    8 <= n <= 128: for a C-contiguous (n, rows) array, ``row_sum(columns.T)``; for (..., n, rows),
-    the same for each leading index.
-
-    NumPy sums a row of n <= 128 values in eight lanes: lane l adds the values l, l + 8,
-    l + 16, ... of the row's first n - n % 8, in that order; the lanes are combined as
-    ((l0 + l1) + (l2 + l3)) + ((l4 + l5) + (l6 + l7)), and the last n % 8 values are added one by
-    one, to a sum that starts from +0.0. Here every addition is one NumPy operation on whole
-    contiguous rows of ``columns`` (one number per robot), instead of one short reduction per
-    robot, which is what makes it quick. :func:`lanes_match_numpy` checks that the installed
-    NumPy sums this way.
-    """
-    n = columns.shape[-2]
-    full = n - n % 8
-    lanes = columns[..., 0:8, :] + columns[..., 8:16, :] if full >= 16 else columns[..., 0:8, :].copy()
-    for block in range(16, full, 8):
-        lanes += columns[..., block : block + 8, :]
-    pairs = lanes[..., 0::2, :] + lanes[..., 1::2, :]
-    quads = pairs[..., 0::2, :] + pairs[..., 1::2, :]
-    total: NDArray[np.float64] = quads[..., 0, :] + quads[..., 1, :]
-    for i in range(full, n):
-        total += columns[..., i, :]
-    total += 0.0  # NumPy starts from +0.0: a row of negative zeros sums to +0.0
-    return total
-
-
-def lanes_match_numpy(n: int) -> bool:
-    """Whether :func:`lane_sums` gives NumPy's row sums for rows of ``n`` values (checked once per
-    n, on rows with zeros, negative zeros and magnitudes 1e-13 to 1e13); False outside 8..128.
-
-    The two executors sum a robot's spring differently -- alone by NumPy's reduction, in a batch
-    by ``lane_sums`` -- so they agree only if NumPy adds in the order ``lane_sums`` assumes; a
-    NumPy that does not is simply not given the quick path.
-    """
-    ok = _LANES_CHECKED.get(n)
-    if ok is None:
-        ok = False
-        if 8 <= n <= 128:
-            # test data from the project's own hash (not any simulation's stream): signed values
-            # of magnitudes 1e-13 to 1e13, half of them zero, some negative zero
-            cell = np.arange(256 * n).reshape(256, n)
-            u = [rng.uniform(n, 0, _LANES_STREAM, cell, draw) for draw in range(4)]
-            rows = (u[0] - 0.5) * np.exp(60.0 * u[1] - 30.0)
-            rows[u[2] < 0.5] = 0.0
-            rows[u[3] < 0.05] = -0.0
-            rows[:4] = -0.0
-            want = np.add.reduce(rows, axis=1)
-            ok = bool(np.array_equal(want.view(np.int64), lane_sums(np.ascontiguousarray(rows.T)).view(np.int64)))
-        _LANES_CHECKED[n] = ok
-    return ok

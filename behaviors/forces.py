@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from swarmbt import pmath
 from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
@@ -138,8 +139,9 @@ class ClockForce(Node):
         # R(θ)·N̂ points at world angle θ + π/2; in the robot's frame that is θ + π/2 − heading.
         direction = theta + HALF_PI - heading
         c = np.float64(p.c)
-        ctx.bb["force_x"][rows] += c * np.cos(direction)
-        ctx.bb["force_y"][rows] += c * np.sin(direction)
+        sin, cos = pmath.sincos(direction)
+        ctx.bb["force_x"][rows] += c * cos
+        ctx.bb["force_y"][rows] += c * sin
         clock[rows] = theta + TWO_PI / self.period(ctx.bb[p.signal][rows])
         return verdict(has)
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from swarmbt import pmath
 from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext, read_rows, write_rows
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
@@ -123,7 +124,8 @@ class RandomWalk(Node):
         write_rows(memory, idx, left)
 
         v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
-        ctx.set_motion(idx, v * np.cos(want), v * np.sin(want))
+        sin, cos = pmath.sincos(want)
+        ctx.set_motion(idx, v * cos, v * sin)
         return constant(status.RUNNING, len(idx))
 
 
@@ -200,7 +202,8 @@ class FollowGradient(Node):
                 spin[idx[~move]] = 0
             heading = steer_rows(ctx, rows, want, side, spin, mask, ranges, bearings)
             v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
-            ctx.set_motion(rows, v * np.cos(heading), v * np.sin(heading))
+            sin, cos = pmath.sincos(heading)
+            ctx.set_motion(rows, v * cos, v * sin)
         if arrived.any():
             ctx.set_motion(idx[arrived], 0.0, 0.0)
             out[arrived] = status.SUCCESS

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from swarmbt import pmath
 from swarmbt.bt import status
 from swarmbt.bt.context import Blackboard, KeySpec, TickContext
 from swarmbt.bt.runner import ExecutorKind, TreeRunner, build_runner
@@ -54,7 +55,8 @@ class _Wander:
     def tick(self, ctx: TickContext, idx: np.ndarray) -> np.ndarray:
         turn = np.where(ctx.uniform(self.stream, idx) < 0.1, (ctx.uniform(self.stream, idx, 1) - 0.5) * 3.0, 0.0)
         v = np.where(ctx.senses.obstacle_ahead[idx], 0.0, ctx.hardware.max_speed)
-        ctx.set_motion(idx, v * np.cos(turn) + 1e-3, v * np.sin(turn) + np.where(v == 0, 0.01, 0.0))
+        sin, cos = pmath.sincos(turn)
+        ctx.set_motion(idx, v * cos + 1e-3, v * sin + np.where(v == 0, 0.01, 0.0))
         return np.full(len(idx), status.RUNNING, dtype=np.int8)
 
     def halt(self, ctx: TickContext, idx: np.ndarray) -> None:

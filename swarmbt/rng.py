@@ -18,6 +18,8 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from swarmbt import pmath
+
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
 _M2 = np.uint64(0x94D049BB133111EB)
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
@@ -99,4 +101,5 @@ def normal(seed: ArrayLike, step: int, stream: int, robot: ArrayLike, draw: int 
     """Standard normal floats (Box-Muller over two independent uniform draws)."""
     u1 = uniform(seed, step, stream, robot, 2 * draw)
     u2 = uniform(seed, step, stream, robot, 2 * draw + 1)
-    return np.sqrt(-2.0 * np.log1p(-u1)) * np.cos(2.0 * np.pi * u2)
+    # 1 - u1 is exact (u1 is a multiple of 2**-53 below 1), so log(1 - u1) is log1p(-u1)
+    return np.sqrt(-2.0 * pmath.log(1.0 - u1)) * pmath.cos(2.0 * np.pi * u2)

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt import pmath
 from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses, TickContext
 from swarmbt.bt.node import WorldInfo
 from swarmbt.errors import ScenarioError, did_you_mean
@@ -135,6 +136,8 @@ class Simulation:
         self.last_ctx: TickContext | None = None
         self._full_senses: Senses | None = None
         self._full_radio: Radio | None = None
+        # (headings, their cosines, their sines) of the last step, reused while the headings stand
+        self._heading_cos_sin: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None = None
 
     # -- the step pipeline ---------------------------------------------------------------------
 
@@ -150,7 +153,11 @@ class Simulation:
         head_a = self.heading if full else self.heading[act]
         puller = self.bb["puller"].reshape(self.worlds, self.n)
         # 1. sense
-        pairs = pairwise(pos_a, head_a, self.near_range)
+        cached = self._heading_cos_sin
+        cos_sin = cached[1:] if cached is not None and cached[0] is self.heading else None
+        if cos_sin is not None and not full:
+            cos_sin = (cos_sin[0][act], cos_sin[1][act])
+        pairs = pairwise(pos_a, head_a, self.near_range, cos_sin)
         senses = sense(self.scenario, pos_a, head_a, self.food[act], pairs, puller[act])
         # 2. hear
         radio = hear(pairs, comm_range=sw.comm_range, message_loss=sw.message_loss, seeds=self.seeds[act],
@@ -186,13 +193,17 @@ class Simulation:
         else:
             self.heading = np.where(active_rows, heading, self.heading.reshape(-1)).reshape(self.worlds, self.n)
         speed = speed.reshape(self.worlds, self.n)
+        # one sincos of the new headings a step: for the governor, the velocities, and (the headings
+        # being unchanged until then) the next step's senses
+        sin_h, cos_h = pmath.sincos(self.heading)
+        self._heading_cos_sin = (self.heading, cos_h, sin_h)
         limits = {"body_radius": sw.body_radius, "arena_radius": self.scenario.world.arena_radius,
                   "max_speed": sw.max_speed}
         if full:
-            speed = governor(speed, self.heading, pos_a, pairs, **limits)
+            speed = governor(speed, (cos_h, sin_h), pos_a, pairs, **limits)
         else:
-            speed[act] = governor(speed[act], self.heading[act], pos_a, pairs, **limits)
-        vel = np.stack([speed * np.cos(self.heading), speed * np.sin(self.heading)], axis=2)
+            speed[act] = governor(speed[act], (cos_h[act], sin_h[act]), pos_a, pairs, **limits)
+        vel = np.stack([speed * cos_h, speed * sin_h], axis=2)
         self.physics.step(vel, self.active, self.pos)
         # 7. broadcast
         self.signals.compose(self.bb, self.messages, self.worlds, self.n)

@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pydantic import ValidationError
 
+from swarmbt import pmath
 from swarmbt.bt import status
 from swarmbt.bt.context import Blackboard, IndexArray, KeySpec, Radio, Senses, TickContext
 from swarmbt.bt.node import REGISTRY, Node, NodeParams, Registry, WorldInfo
@@ -318,7 +319,7 @@ class Harness:
             self.range[rows] = dist
             self.rel_x[rows] = pairs.rel_x[0]
             self.rel_y[rows] = pairs.rel_y[0]
-            self.bearing[rows] = np.arctan2(pairs.rel_y[0], pairs.rel_x[0])
+            self.bearing[rows] = pmath.atan2(pairs.rel_y[0], pairs.rel_x[0])
             self.heard[rows] = (dist <= self.hardware.comm_range) & ~np.eye(self.n, dtype=bool)
         pullers = self.bb["puller"].astype(bool)
         self.senses.compass[pullers] = self.poses[pullers, 2]
@@ -332,8 +333,9 @@ class Harness:
         self.heard[receiver, sender] = True
         self.range[receiver, sender] = r
         self.bearing[receiver, sender] = b
-        self.rel_x[receiver, sender] = r * np.cos(b)
-        self.rel_y[receiver, sender] = r * np.sin(b)
+        sin, cos = pmath.sincos(b)
+        self.rel_x[receiver, sender] = r * cos
+        self.rel_y[receiver, sender] = r * sin
 
     def unlink(self, receiver: int, sender: int) -> None:
         """``receiver`` loses the message of robot ``sender`` (as message loss would)."""

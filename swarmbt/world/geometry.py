@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt import pmath
 from swarmbt.world.lazy import lazy
 
 _EMPTY: NDArray[np.intp] = np.zeros(0, dtype=np.intp)
@@ -142,7 +143,8 @@ def heading_cos_sin(pairs: Pairwise, heading: NDArray[np.float64]) -> tuple[NDAr
     from, its own cosines and sines (the same values, computed once)."""
     if isinstance(pairs, _LazyPairwise) and pairs.heading is heading:
         return pairs.cos[:, :, 0], pairs.sin[:, :, 0]
-    return np.cos(heading), np.sin(heading)
+    sin, cos = pmath.sincos(heading)
+    return cos, sin
 
 
 def offset_at(
@@ -173,8 +175,17 @@ def rel_x_at(
     return pairs.rel_x[w, i, j]
 
 
-def pairwise(pos: NDArray[np.float64], heading: NDArray[np.float64], near_range: float = 0.0) -> Pairwise:
+def pairwise(
+    pos: NDArray[np.float64],
+    heading: NDArray[np.float64],
+    near_range: float = 0.0,
+    cos_sin: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+) -> Pairwise:
     """Distances for positions (W, n, 2) and headings (W, n); offsets when first read.
+
+    ``cos_sin``: the headings' cosines and sines when the caller already holds them (the
+    simulation computes them once a step, for the velocities and for the next step's senses);
+    otherwise :func:`swarmbt.pmath.sincos` of ``heading``.
 
     This runs every step over (W, n, n) arrays, so it computes only the squared distances and the
     near pairs, in place where it can, and leaves the offset arrays until something reads them
@@ -199,5 +210,9 @@ def pairwise(pos: NDArray[np.float64], heading: NDArray[np.float64], near_range:
         wi, j = np.divmod(flat, n)
         ww, i = np.divmod(wi, n)
         near = (ww, i, j)
-    cos, sin = np.cos(heading)[:, :, None], np.sin(heading)[:, :, None]
+    if cos_sin is None:
+        sin_h, cos_h = pmath.sincos(heading)
+    else:
+        cos_h, sin_h = cos_sin
+    cos, sin = cos_h[:, :, None], sin_h[:, :, None]
     return _LazyPairwise(dist2, x, y, heading, cos, sin, near_range, near)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt import rng
+from swarmbt import pmath, rng
 from swarmbt.scenario.model import Scenario
 
 _FOOD = rng.stream_id("layout/food")
@@ -25,7 +25,8 @@ def food_positions(scenario: Scenario, seeds: NDArray[np.uint64]) -> NDArray[np.
         bearing = 2.0 * np.pi * rng.uniform(seeds, 0, _FOOD, 0)
     else:
         bearing = np.full(len(seeds), float(food.bearing))
-    return np.stack([food.distance * np.cos(bearing), food.distance * np.sin(bearing)], axis=1)
+    sin, cos = pmath.sincos(bearing)
+    return np.stack([food.distance * cos, food.distance * sin], axis=1)
 
 
 def hex_cluster(n: int, spacing: float) -> NDArray[np.float64]:
@@ -36,8 +37,8 @@ def hex_cluster(n: int, spacing: float) -> NDArray[np.float64]:
         for j in range(-rings, rings + 1):
             pts.append((spacing * (i + 0.5 * j), spacing * (np.sqrt(3.0) / 2.0) * j))
     arr = np.asarray(pts, dtype=np.float64)
-    r = np.round(np.hypot(arr[:, 0], arr[:, 1]), 9)
-    ang = np.round(np.arctan2(arr[:, 1], arr[:, 0]), 9)
+    r = np.round(pmath.hypot(arr[:, 0], arr[:, 1]), 9)
+    ang = np.round(pmath.atan2(arr[:, 1], arr[:, 0]), 9)
     order = np.lexsort((ang, r))
     return arr[order[:n]]
 
@@ -47,7 +48,8 @@ def start_poses(scenario: Scenario, seeds: NDArray[np.uint64]) -> tuple[NDArray[
     n = scenario.swarm.robots
     base = hex_cluster(n, scenario.swarm.start_spacing)
     theta = 2.0 * np.pi * rng.uniform(seeds, 0, _ROTATE, 0)  # (W,)
-    c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
+    s, c = pmath.sincos(theta)
+    s, c = s[:, None], c[:, None]
     x = c * base[None, :, 0] - s * base[None, :, 1]
     y = s * base[None, :, 0] + c * base[None, :, 1]
     pos = np.stack([x, y], axis=2)

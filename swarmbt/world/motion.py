@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt import pmath
 from swarmbt.world.geometry import Pairwise, dist_at, offset_at
 
 
@@ -30,21 +31,27 @@ def unicycle(
     max_turn: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """New headings and forward speeds (m/step) for every row."""
-    want = np.arctan2(cmd_y, cmd_x)
+    want = pmath.atan2(cmd_y, cmd_x)
     mag = np.sqrt(cmd_x * cmd_x + cmd_y * cmd_y)
     moving = mag > 1e-12
     turn = np.where(moving, np.clip(want, -max_turn, max_turn), 0.0)
     new_heading = heading + turn
     new_heading = np.where(new_heading > np.pi, new_heading - 2 * np.pi, new_heading)
     new_heading = np.where(new_heading <= -np.pi, new_heading + 2 * np.pi, new_heading)
-    speed = np.minimum(mag, max_speed) * np.maximum(np.cos(want - turn), 0.0)
+    # how well the robot faces the request after its turn: cos(want − turn), which is cos(0) = 1
+    # (exactly, in pmath too) wherever the whole turn fits in one step
+    facing = np.ones_like(want)
+    short = np.flatnonzero(want != turn)
+    if len(short):
+        facing[short] = np.maximum(pmath.cos(want[short] - turn[short]), 0.0)
+    speed = np.minimum(mag, max_speed) * facing
     speed = np.where(moving, speed, 0.0)
     return new_heading, speed
 
 
 def governor(
     speed: NDArray[np.float64],
-    heading: NDArray[np.float64],
+    cos_sin: tuple[NDArray[np.float64], NDArray[np.float64]],
     pos: NDArray[np.float64],
     pairs: Pairwise,
     *,
@@ -54,23 +61,24 @@ def governor(
 ) -> NDArray[np.float64]:
     """Cap forward speeds (worlds, n) so no robot drives into a body ahead or into the wall.
 
-    Needs ``pairs.near`` to hold every pair closer than 3 body radii + 2 × max_speed.
+    ``cos_sin`` holds the cosines and sines of the headings the robots will drive along. Needs
+    ``pairs.near`` to hold every pair closer than 3 body radii + 2 × max_speed.
     """
     if pairs.near_range < 3.0 * body_radius + 2.0 * max_speed:
         raise ValueError("pairwise near_range too short for the motion governor")
+    cos_h, sin_h = cos_sin
     cap = np.full(speed.shape, np.inf)
     w, i, j = pairs.near
     if len(w):
-        h = heading[w, i]
         d = dist_at(pairs, w, i, j)
         dx, dy = offset_at(pairs, w, i, j)
-        closing = (np.cos(h) * dx + np.sin(h) * dy) / d
+        closing = (cos_h[w, i] * dx + sin_h[w, i] * dy) / d
         gap = np.maximum(d - 2.0 * body_radius, 0.0)
         ahead = closing > 1e-9
         limit = gap[ahead] / (2.0 * closing[ahead])
         np.minimum.at(cap, (w[ahead], i[ahead]), limit)
     d = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)
-    outward = (np.cos(heading) * pos[:, :, 0] + np.sin(heading) * pos[:, :, 1]) / np.where(d > 0, d, 1.0)
+    outward = (cos_h * pos[:, :, 0] + sin_h * pos[:, :, 1]) / np.where(d > 0, d, 1.0)
     wall_gap = np.maximum(arena_radius - body_radius - d, 0.0)
     cap = np.minimum(cap, np.where(outward > 1e-9, wall_gap / np.where(outward > 1e-9, outward, 1.0), np.inf))
     return np.minimum(speed, cap)

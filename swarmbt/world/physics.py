@@ -21,8 +21,12 @@ import pymunk
 import pymunk.batch as pb
 from numpy.typing import NDArray
 
+from swarmbt import pmath
+
 WALL_SEGMENTS = 192
 WALL_THICKNESS = 0.02
+_WALL_SIN, _WALL_COS = pmath.sincos(2.0 * np.pi * np.arange(WALL_SEGMENTS) / WALL_SEGMENTS)
+_WALL_CORNERS = np.stack([_WALL_COS, _WALL_SIN], axis=1)  # on the unit circle, anticlockwise
 
 
 class Physics:
@@ -97,14 +101,12 @@ class Physics:
         ring = arena_radius + WALL_THICKNESS / 2.0
         # chord midpoints sit slightly inside the circle; push vertices out so the inner edge never
         # comes closer than arena_radius
-        ring /= math.cos(math.pi / WALL_SEGMENTS)
-        for k in range(WALL_SEGMENTS):
-            a0 = 2.0 * math.pi * k / WALL_SEGMENTS
-            a1 = 2.0 * math.pi * (k + 1) / WALL_SEGMENTS
+        ring /= float(pmath.cos(np.pi / WALL_SEGMENTS))
+        for (x0, y0), (x1, y1) in zip(_WALL_CORNERS, np.roll(_WALL_CORNERS, -1, axis=0), strict=True):
             seg = pymunk.Segment(
                 space.static_body,
-                (ring * math.cos(a0), ring * math.sin(a0)),
-                (ring * math.cos(a1), ring * math.sin(a1)),
+                (ring * float(x0), ring * float(y0)),
+                (ring * float(x1), ring * float(y1)),
                 WALL_THICKNESS / 2.0,
             )
             seg.friction = 0.0

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt import rng
+from swarmbt import pmath, rng
 from swarmbt.bt.context import Radio
 from swarmbt.world.geometry import Pairwise, within
 from swarmbt.world.lazy import lazy
@@ -60,7 +60,7 @@ class _LazyRadio(Radio):
 
     @lazy
     def bearing(self) -> NDArray[np.float64]:
-        return np.arctan2(self.rel_y, self.rel_x)
+        return pmath.atan2(self.rel_y, self.rel_x)
 
 
 def hear(

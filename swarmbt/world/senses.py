@@ -11,12 +11,14 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt import pmath
 from swarmbt.bt.context import Senses
 from swarmbt.scenario.model import Scenario
 from swarmbt.world.geometry import Pairwise, dist_at, heading_cos_sin, rel_x_at
 
 OBSTACLE_GAP = 1.0  # body radii of free space that still counts as "obstacle ahead"
 OBSTACLE_CONE = np.pi / 4  # half-angle of the forward sensing cone
+_CONE_COS = float(pmath.cos(OBSTACLE_CONE))
 
 
 def sense(
@@ -38,7 +40,7 @@ def sense(
     reach = (2.0 + OBSTACLE_GAP) * r
     if pairs.near_range < reach:
         raise ValueError("pairwise near_range too short for the obstacle sensor")
-    cone = np.cos(OBSTACLE_CONE)
+    cone = _CONE_COS
     robot_ahead = np.zeros(pos.shape[:2], dtype=bool)
     w, i, j = pairs.near
     if len(w):

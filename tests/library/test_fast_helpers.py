@@ -1,8 +1,8 @@
 """The node library's fast stand-ins for NumPy idioms give exactly what the idioms give.
 
 ``fill_outside`` replaces ``np.where`` with a scalar, ``row_count``/``row_any`` replace sums along
-the neighbour axis, ``rows_of`` replaces fancy row indexing, ``lane_sums`` replaces NumPy's
-reduction along rows in ``spring_sums``: each is faster, and each must be bit for bit the same,
+the neighbour axis, ``rows_of`` replaces fancy row indexing, the sender-by-sender layout of
+``spring_sums`` replaces the row-by-row one: each is faster, and each must be bit for bit the same,
 since both executors run them and the state digests must not move.
 """
 
@@ -13,8 +13,6 @@ import pytest
 
 from swarmbt.behaviors._util import (
     fill_outside,
-    lane_sums,
-    lanes_match_numpy,
     row_any,
     row_count,
     row_sum,
@@ -77,19 +75,37 @@ def _bits(a: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64).view(np.int64)
 
 
-@pytest.mark.parametrize("n", [8, 9, 15, 16, 20, 23, 24, 40, 64, 127, 128])
-def test_lane_sums_is_numpys_row_sum(n: int) -> None:
-    rows = RNG.standard_normal((300, n)) * np.exp(RNG.uniform(-40.0, 40.0, (300, n)))
+def _pairwise_reference(row: list[float]) -> float:
+    """The fixed order of :func:`swarmbt.pmath.column_sums`, one Python float addition at a time."""
+    n = len(row)
+    if n < 8:
+        total = 0.0
+        for v in row:
+            total += v
+        return total
+    if n > 128:
+        half = n // 2
+        half -= half % 8
+        return _pairwise_reference(row[:half]) + _pairwise_reference(row[half:])
+    full = n - n % 8
+    lanes = list(row[:8])
+    for block in range(8, full, 8):
+        for lane in range(8):
+            lanes[lane] += row[block + lane]
+    total = ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]))
+    for v in row[full:]:
+        total += v
+    return total + 0.0
+
+
+@pytest.mark.parametrize("n", [1, 5, 7, 8, 9, 15, 16, 20, 23, 64, 127, 128, 129, 300, 1000])
+def test_row_sum_adds_in_its_fixed_order(n: int) -> None:
+    rows = RNG.standard_normal((40, n)) * np.exp(RNG.uniform(-40.0, 40.0, (40, n)))
     rows[RNG.random(rows.shape) < 0.6] = 0.0
     rows[RNG.random(rows.shape) < 0.05] = -0.0
-    rows[:3] = -0.0  # rows of negative zeros only: NumPy's sum keeps the sign
-    assert lanes_match_numpy(n)
-    assert np.array_equal(_bits(lane_sums(np.ascontiguousarray(rows.T))), _bits(row_sum(rows)))
-
-
-@pytest.mark.parametrize("n", [1, 7, 129, 500])
-def test_lane_sums_not_used_outside_eight_to_128(n: int) -> None:
-    assert not lanes_match_numpy(n)
+    rows[:3] = -0.0  # rows of negative zeros only
+    want = np.array([_pairwise_reference([float(v) for v in row]) for row in rows])
+    assert np.array_equal(_bits(row_sum(rows)), _bits(want))
 
 
 @pytest.mark.parametrize("n", [5, 20, 200])
