@@ -15,6 +15,8 @@ detection alone could at 1 s steps.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -38,15 +40,25 @@ def unicycle(
     new_heading = heading + turn
     new_heading = np.where(new_heading > np.pi, new_heading - 2 * np.pi, new_heading)
     new_heading = np.where(new_heading <= -np.pi, new_heading + 2 * np.pi, new_heading)
-    # how well the robot faces the request after its turn: cos(want − turn), which is cos(0) = 1
-    # (exactly, in pmath too) wherever the whole turn fits in one step
+    # how well the robot faces the request after its turn, cos(want − turn): 1 wherever the whole
+    # turn fits in one step; where it does not (turn = ±max_turn), cos(want)·cos(turn) +
+    # sin(want)·sin(turn), from the command itself, (cmd_x·cos(max_turn) + |cmd_y|·sin(max_turn)) / mag
     facing = np.ones_like(want)
     short = np.flatnonzero(want != turn)
     if len(short):
-        facing[short] = np.maximum(pmath.cos(want[short] - turn[short]), 0.0)
+        sin_t, cos_t = _turn_cos_sin(max_turn)
+        cx, cy, m = cmd_x[short], cmd_y[short], mag[short]
+        facing[short] = np.maximum((cx * cos_t + np.abs(cy) * sin_t) / np.where(m > 0, m, 1.0), 0.0)
     speed = np.minimum(mag, max_speed) * facing
     speed = np.where(moving, speed, 0.0)
     return new_heading, speed
+
+
+@functools.lru_cache(maxsize=16)
+def _turn_cos_sin(max_turn: float) -> tuple[float, float]:
+    """sin and cos of the largest turn (one per scenario: computed once)."""
+    sin, cos = pmath.sincos(max_turn)
+    return float(sin), float(cos)
 
 
 def governor(
