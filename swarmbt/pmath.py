@@ -312,6 +312,10 @@ def column_sums(columns: NDArray[np.float64]) -> F64:
     columns), so every machine adds the same numbers in the same order.
     """
     n = columns.shape[-2]
+    if columns.ndim == 2 and columns.shape[1] <= _FEW_COLUMNS:
+        # a robot ticked alone: the same additions on Python floats (IEEE doubles, one rounding
+        # each, as NumPy's), without a dozen ufunc calls on one number each
+        return np.array([_pairwise(col) for col in columns.T.tolist()], dtype=np.float64)
     if n < 8:
         total: F64 = np.zeros(columns.shape[:-2] + columns.shape[-1:])
         for i in range(n):
@@ -332,6 +336,38 @@ def column_sums(columns: NDArray[np.float64]) -> F64:
         total += columns[..., i, :]
     total += 0.0  # a sum of negative zeros is +0.0, as if started from +0.0
     return total
+
+
+_FEW_COLUMNS = 2  # up to this many columns, Python floats are quicker than whole-row operations
+
+
+def _pairwise(values: list[float]) -> float:
+    """:func:`column_sums` of one column, as Python floats."""
+    n = len(values)
+    if n < 8:
+        total = 0.0
+        for v in values:
+            total += v
+        return total
+    if n > 128:
+        half = n // 2
+        half -= half % 8
+        return _pairwise(values[:half]) + _pairwise(values[half:])
+    full = n - n % 8
+    l0, l1, l2, l3, l4, l5, l6, l7 = values[:8]
+    for b in range(8, full, 8):
+        l0 += values[b]
+        l1 += values[b + 1]
+        l2 += values[b + 2]
+        l3 += values[b + 3]
+        l4 += values[b + 4]
+        l5 += values[b + 5]
+        l6 += values[b + 6]
+        l7 += values[b + 7]
+    total = ((l0 + l1) + (l2 + l3)) + ((l4 + l5) + (l6 + l7))
+    for v in values[full:]:
+        total += v
+    return total + 0.0
 
 
 def row_sums(values: ArrayLike) -> F64:

@@ -106,6 +106,9 @@ def test_row_sum_adds_in_its_fixed_order(n: int) -> None:
     rows[:3] = -0.0  # rows of negative zeros only
     want = np.array([_pairwise_reference([float(v) for v in row]) for row in rows])
     assert np.array_equal(_bits(row_sum(rows)), _bits(want))
+    for i in (0, 5, 17):  # a row alone (the py_trees executor's case) takes the Python-float path
+        assert _bits(row_sum(rows[i : i + 1]))[0] == _bits(want)[i]
+        assert np.array_equal(_bits(row_sum(rows[i : i + 2])), _bits(want[i : i + 2]))
 
 
 @pytest.mark.parametrize("n", [5, 20, 200])

@@ -1,0 +1,59 @@
+"""Write (or check) the golden state digests of tests/golden/digests.json.
+
+    python scripts/make_golden.py           # recompute every entry on this machine and write the file
+    python scripts/make_golden.py --check   # recompute and compare; exit 1 on any difference
+
+The entries are chosen here, not by hand in the file: every shipped scenario, three seeds each, for
+long enough that each algorithm does what it is for (the gradient finds food and carries it home,
+the line forms and sweeps, adaptive leaves the gradient phase). Rewrite the file only when a change
+is meant to change results, and say so in the commit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from swarmbt.golden import GoldenEntry, compute, read_entries, write_entries
+
+ROOT = Path(__file__).resolve().parent.parent
+FILE = ROOT / "tests" / "golden" / "digests.json"
+SEEDS = (0, 1, 2)
+# scenario -> (steps, overrides): food near enough to matter within the steps
+PLAN: dict[str, tuple[int, dict[str, object]]] = {
+    "scenarios/gradient.yaml": (1500, {"world.food.distance": 1.0}),
+    "scenarios/sweeper.yaml": (2500, {"world.food.distance": 2.0}),
+    "scenarios/random_walk.yaml": (1500, {"world.food.distance": 1.5}),
+    "scenarios/adaptive.yaml": (2500, {"world.food.distance": 2.0}),
+    "scenarios/gallery/gradient_then_random_walk.yaml": (1500, {}),
+    "scenarios/gallery/search_then_recruit.yaml": (1500, {}),
+}
+
+
+def planned() -> list[GoldenEntry]:
+    return [GoldenEntry(s, seed, steps, dict(overrides)) for s, (steps, overrides) in PLAN.items() for seed in SEEDS]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="compare with the file instead of writing it")
+    args = parser.parse_args()
+    if args.check:
+        entries = read_entries(FILE)
+        got = compute(entries, ROOT)
+        bad = [(e, g) for e, g in zip(entries, got, strict=True) if e.state_digest != g]
+        for e, g in bad:
+            print(f"differs: {e.scenario} seed {e.seed} steps {e.steps} {e.set}: {g} != {e.state_digest}")
+        print(f"{len(entries) - len(bad)} of {len(entries)} golden digests reproduced")
+        return 1 if bad else 0
+    entries = planned()
+    digests = compute(entries, ROOT)
+    done = [GoldenEntry(e.scenario, e.seed, e.steps, e.set, d) for e, d in zip(entries, digests, strict=True)]
+    write_entries(FILE, done)
+    print(f"wrote {len(done)} golden digests to {FILE.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
