@@ -32,23 +32,23 @@ def _time(call: Callable[[], object], n: int) -> float:
     return min(timeit.repeat(call, number=number, repeat=5)) / number * 1e6
 
 
+def _cases(n: int) -> dict[str, Callable[[], object]]:
+    x, y = _inputs(n, 0, 8.0), _inputs(n, 1, 8.0)
+    u = _inputs(n, 2, 1.0) + 0.5
+    return {
+        "numpy sin + cos": lambda: (np.sin(x), np.cos(x)),
+        "pmath.sincos": lambda: pmath.sincos(x),
+        "numpy arctan2": lambda: np.arctan2(y, x),
+        "pmath.atan2": lambda: pmath.atan2(y, x),
+        "numpy log": lambda: np.log(u),
+        "pmath.log": lambda: pmath.log(u),
+        "numpy hypot": lambda: np.hypot(x, y),
+        "pmath.hypot": lambda: pmath.hypot(x, y),
+    }
+
+
 def measure() -> dict[str, dict[str, float]]:
-    out: dict[str, dict[str, float]] = {}
-    for n in SIZES:
-        x, y = _inputs(n, 0, 8.0), _inputs(n, 1, 8.0)
-        u = _inputs(n, 2, 1.0) + 0.5
-        cases: dict[str, Callable[[], object]] = {
-            "numpy sin + cos": lambda: (np.sin(x), np.cos(x)),
-            "pmath.sincos": lambda: pmath.sincos(x),
-            "numpy arctan2": lambda: np.arctan2(y, x),
-            "pmath.atan2": lambda: pmath.atan2(y, x),
-            "numpy log": lambda: np.log(u),
-            "pmath.log": lambda: pmath.log(u),
-            "numpy hypot": lambda: np.hypot(x, y),
-            "pmath.hypot": lambda: pmath.hypot(x, y),
-        }
-        out[str(n)] = {name: _time(call, n) for name, call in cases.items()}
-    return out
+    return {str(n): {name: _time(call, n) for name, call in _cases(n).items()} for n in SIZES}
 
 
 def main() -> None:

@@ -2,12 +2,14 @@
 
 Each command is a thin layer over :mod:`swarmbt.experiments`: it builds the executor the options
 ask for, shows the library's progress reports as a rich progress bar on stderr, and prints tables
-(or one JSON document) at the end. An interrupted sweep (Ctrl-C, or SIGTERM from a batch system)
-keeps every committed run and exits with 130 after saying how to resume.
+(or one JSON document) at the end, with one "ran on" line per distinct provenance of the runs. An
+interrupted sweep (Ctrl-C, or SIGTERM from a batch system) keeps every committed run and exits with
+130 after saying how to resume.
 """
 
 from __future__ import annotations
 
+import json
 import signal
 import time
 from collections.abc import Iterator, Mapping
@@ -34,6 +36,7 @@ from swarmbt.experiments.reproduce import Comparison
 from swarmbt.experiments.runner import ScenarioCount, SweepInterrupted, SweepOutcome, SweepProgress
 from swarmbt.experiments.sweepfile import Sweep
 from swarmbt.experiments.work import DEFAULT_CHUNK
+from swarmbt.provenance import describe
 
 from . import output
 from .options import DebugOpt, JsonOpt
@@ -352,6 +355,38 @@ def print_report(result: Report) -> None:
     ]
     console.print(Text("reach (largest distance with success ≥ threshold): " + "; ".join(reach)),
                   soft_wrap=True)
+    for line in provenance_lines(result):
+        console.print(line, soft_wrap=True)
+
+
+_NOT_COMPARED = frozenset({"fingerprint", "runs", "sweeps"})
+
+
+def provenance_lines(result: Report) -> list[Text]:
+    """One "ran on" line per distinct provenance, and a plain warning when the runs have several."""
+    envs = result.environments
+    lines = [
+        Text(f"ran on: {describe(env)} ({env['runs']} run{'s' if env['runs'] != 1 else ''})")
+        for env in envs
+    ]
+    unrecorded = result.unrecorded or 0
+    if unrecorded:
+        lines.append(
+            Text(f"ran on: not recorded for {unrecorded} run{'s' if unrecorded != 1 else ''} (made before "
+                 "swarmbt recorded provenance)")
+        )
+    if len(envs) > 1:
+        keys = [k for k in dict.fromkeys(k for env in envs for k in env) if k not in _NOT_COMPARED]
+        differ = [k for k in keys if len({json.dumps(env.get(k), sort_keys=True) for env in envs}) > 1]
+        lines.append(
+            Text.assemble(
+                ("warning: ", "bold yellow"),
+                f"these runs were computed in {len(envs)} different environments (they differ in "
+                f"{', '.join(differ)}); results may differ between machines, so compare them per "
+                "environment before pooling them",
+            )
+        )
+    return lines
 
 
 def overall_table(result: Report) -> Table:
@@ -469,6 +504,8 @@ def reproduce(
         console.print(adaptive_table(comparison))
     for series in result.series:
         console.print(distance_table(series))
+    for line in provenance_lines(result):
+        console.print(line, soft_wrap=True)
     for p in written:
         console.print(Text(f"wrote {p}"), soft_wrap=True)
 

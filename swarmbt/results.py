@@ -1,7 +1,8 @@
 """What a run reports: one :class:`RunResult` per world and a :class:`RunReport` per command.
 
 The JSON form is a contract (DESIGN.md §8): ``{"scenario", "runs": [{"seed", "found", "time_found",
-"returned", "return_rate", "found_in_phase", "phases", "state_digest", ...}], "summary"}``.
+"returned", "return_rate", "found_in_phase", "phases", "state_digest", ...}], "summary",
+"provenance"}``; ``provenance`` says what computed the runs (:mod:`swarmbt.provenance`).
 """
 
 from __future__ import annotations
@@ -9,6 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from typing import Any
+
+from swarmbt.provenance import provenance
 
 
 @dataclass(frozen=True)
@@ -89,4 +92,5 @@ class RunReport:
             "scenario": self.scenario,
             "runs": [r.to_json() for r in self.runs],
             "summary": self.summary(),
+            "provenance": provenance(),
         }

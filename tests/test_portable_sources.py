@@ -53,9 +53,9 @@ def _offences(source: str, rel: str) -> list[str]:
             and node.attr in CPU_DEPENDENT
         ):
             found.append(f"{rel}:{node.lineno}: {node.value.id}.{node.attr}")
-        if isinstance(node, ast.BinOp | ast.AugAssign) and isinstance(node.op, ast.MatMult):
-            if (rel, func) not in ALLOWED_PRODUCTS:
-                found.append(f"{rel}:{node.lineno}: a matrix product (@) in {func}")
+        product = isinstance(node, ast.BinOp | ast.AugAssign) and isinstance(node.op, ast.MatMult)
+        if product and (rel, func) not in ALLOWED_PRODUCTS:
+            found.append(f"{rel}:{node.lineno}: a matrix product (@) in {func}")
         for child in ast.iter_child_nodes(node):
             visit(child, func)
 

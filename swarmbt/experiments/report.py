@@ -18,6 +18,11 @@ computes exactly those numbers from the rows of a results database:
   rate is that of the 0/1 outcomes (Fig. 5a's error bars);
 * ``reach`` is the largest distance whose success rate is at least ``threshold`` (50%): for the
   gradient scenario that is the edge of r2, for the sweeper the edge of r3.
+
+A report read from a database also carries the database's provenance entries for its sweeps (what
+computed the runs: :meth:`~swarmbt.experiments.store.ResultsStore.provenance`);
+:func:`distinct_provenance` merges the entries of equal provenance, and more than one distinct
+provenance means the runs came from machines or installations whose results may differ.
 """
 
 from __future__ import annotations
@@ -25,11 +30,11 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from .store import ResultsStore, RunRow
+from .store import PROVENANCE_EXTRA, ResultsStore, RunRow
 
 __all__ = [
     "DISTANCE_KEY",
@@ -38,6 +43,7 @@ __all__ = [
     "Series",
     "Stats",
     "build_report",
+    "distinct_provenance",
     "load_report",
     "mean_sd",
 ]
@@ -148,6 +154,10 @@ class Report:
     sweeps: tuple[str, ...] = ()
     versions: tuple[str, ...] = ()
     source: str | None = None
+    provenance: tuple[dict[str, Any], ...] = ()
+    """The stored provenance entries of the report's sweeps (empty if none were recorded)."""
+    unrecorded: int | None = None
+    """Runs with no recorded provenance (made before swarmbt recorded it); ``None`` if not known."""
 
     def get(self, label: str) -> Series | None:
         for s in self.series:
@@ -170,7 +180,33 @@ class Report:
             "success_threshold": self.threshold,
             "distances": list(self.distances),
             "algorithms": {s.label: s.to_json() for s in self.series},
+            "provenance": [dict(p) for p in self.provenance],
         }
+
+    @property
+    def environments(self) -> list[dict[str, Any]]:
+        """The distinct provenances of the report's runs (see :func:`distinct_provenance`)."""
+        return distinct_provenance(self.provenance)
+
+
+def distinct_provenance(entries: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Stored provenance entries merged by fingerprint, first-seen order: one per distinct provenance.
+
+    Each is the provenance document with ``fingerprint``, ``runs`` (summed over the merged
+    entries) and ``sweeps`` (the sweeps it ran runs of).
+    """
+    merged: dict[str, dict[str, Any]] = {}
+    for entry in entries:
+        key = str(entry.get("fingerprint", ""))
+        if key not in merged:
+            doc = {k: v for k, v in entry.items() if k not in PROVENANCE_EXTRA}
+            merged[key] = {**doc, "fingerprint": key, "runs": 0, "sweeps": []}
+        m = merged[key]
+        m["runs"] += int(entry.get("runs", 0))
+        sweep = entry.get("sweep")
+        if sweep is not None and sweep not in m["sweeps"]:
+            m["sweeps"].append(sweep)
+    return list(merged.values())
 
 
 def _label(scenario: str, extras: dict[str, Any]) -> str:
@@ -249,9 +285,16 @@ def load_report(
     threshold: float = SUCCESS_THRESHOLD,
     keys: set[tuple[str, int]] | None = None,
 ) -> Report:
-    """The report of the database at ``db`` (only the runs whose (hash, seed) is in ``keys``, if given)."""
+    """The report of the database at ``db`` (only the runs whose (hash, seed) is in ``keys``, if given).
+
+    The report carries the provenance entries of its sweeps; without ``keys`` it also counts the
+    runs that have none (``unrecorded``).
+    """
     with ResultsStore.open(db) as store:
         rows = store.iter_rows()
         if keys is not None:
             rows = (r for r in rows if (r.scenario_hash, r.seed) in keys)
-        return build_report(rows, near_limit=near_limit, threshold=threshold, source=str(db))
+        report = build_report(rows, near_limit=near_limit, threshold=threshold, source=str(db))
+        entries = tuple(p for p in store.provenance() if p["sweep"] in report.sweeps)
+    unrecorded = None if keys is not None else max(0, report.runs - sum(int(p["runs"]) for p in entries))
+    return replace(report, provenance=entries, unrecorded=unrecorded)

@@ -2,10 +2,10 @@
 
 :func:`run_sweep` is the whole loop. It asks the store which (scenario hash, seed) runs exist, plans
 units for the rest (:func:`~swarmbt.experiments.work.plan_units`), hands them to an executor and
-commits every unit's rows in one transaction the moment its result arrives. Rerunning a finished
-sweep therefore runs nothing; rerunning an interrupted one runs only what is missing, and because
-each world's result depends only on its scenario and seed, the rows are the same as if the sweep
-had never stopped.
+commits every unit's rows in one transaction the moment its result arrives, together with the
+provenance of the worker that computed them. Rerunning a finished sweep therefore runs nothing;
+rerunning an interrupted one runs only what is missing, and because each world's result depends
+only on its scenario and seed, the rows are the same as if the sweep had never stopped.
 
 Progress is reported through a callback (the library never prints): after the plan is made and
 after each commit, ``progress`` receives a :class:`SweepProgress` with the runs done, the total and
@@ -226,7 +226,7 @@ def run_sweep(
                 rows = _rows(sweep, unit, result)
                 # Every row of the unit is in the database now (recorded by this sweep or, rarely, by
                 # a second sweep writing the same file), and none was when the plan was made.
-                store.insert(rows)
+                store.insert(rows, provenance=result.provenance or None)
                 state.done += len(rows)
                 state.worker_seconds += result.seconds
                 state.pids.add((result.version, result.pid))

@@ -11,12 +11,23 @@ units still running, never a committed run, and never leaves half a row. ``UNIQU
 seed)`` makes a run impossible to record twice: inserts are ``INSERT OR IGNORE``, and a rerun of the
 same sweep asks :meth:`ResultsStore.done_keys` which runs exist and skips them.
 
+Each unit's result also carries the provenance of the worker that ran it (versions and CPU
+features, :mod:`swarmbt.provenance`). The ``provenance`` table keeps one row per sweep and distinct
+provenance, with how many of the sweep's runs it contributed, written in the transaction that
+inserts those runs. A sweep whose units ran on several kinds of machine has several rows.
+
 The layout (``schema_version`` 1; see docs/experiments.md)::
 
     runs(id, sweep, scenario, scenario_file, scenario_hash, grid, food_distance, seed, steps,
          found, time_found, returned, return_rate, found_in_phase, phases, state_digest,
          steps_run, swarmbt_version, created)
+    provenance(sweep, fingerprint, swarmbt, python, numpy, pymunk, machine, cpu_features,
+               cpu_baseline, document, runs, first_recorded, last_recorded)
     meta(key, value)
+
+The ``provenance`` table is additive: a database made before it existed has the same schema
+version, is read as it is (no provenance recorded), and gets the table when it is next opened for
+writing. Older swarmbt versions ignore the table.
 """
 
 from __future__ import annotations
@@ -24,7 +35,7 @@ from __future__ import annotations
 import csv
 import json
 import sqlite3
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import asdict, dataclass, fields
 from datetime import UTC, datetime
 from pathlib import Path
@@ -32,9 +43,10 @@ from types import TracebackType
 from typing import Any, Self
 
 from swarmbt.errors import MissingExtraError, ResultsError
+from swarmbt.provenance import fingerprint
 from swarmbt.results import RunResult
 
-__all__ = ["SCHEMA_VERSION", "ResultsStore", "RunRow", "row_from_result"]
+__all__ = ["PROVENANCE_EXTRA", "SCHEMA_VERSION", "ResultsStore", "RunRow", "row_from_result"]
 
 SCHEMA_VERSION = 1
 
@@ -67,6 +79,30 @@ CREATE TABLE IF NOT EXISTS runs (
 );
 CREATE INDEX IF NOT EXISTS runs_by_scenario ON runs (scenario, food_distance);
 """
+
+_PROVENANCE_SCHEMA = """
+CREATE TABLE IF NOT EXISTS provenance (
+    sweep          TEXT    NOT NULL,
+    fingerprint    TEXT    NOT NULL,
+    swarmbt        TEXT    NOT NULL,
+    python         TEXT    NOT NULL,
+    numpy          TEXT    NOT NULL,
+    pymunk         TEXT    NOT NULL,
+    machine        TEXT    NOT NULL,
+    cpu_features   TEXT    NOT NULL,
+    cpu_baseline   TEXT    NOT NULL,
+    document       TEXT    NOT NULL,
+    runs           INTEGER NOT NULL,
+    first_recorded TEXT    NOT NULL,
+    last_recorded  TEXT    NOT NULL,
+    PRIMARY KEY (sweep, fingerprint)
+);
+"""
+
+_PROVENANCE_TEXT = ("swarmbt", "python", "numpy", "pymunk", "machine")
+_PROVENANCE_LISTS = ("cpu_features", "cpu_baseline")
+PROVENANCE_EXTRA = ("sweep", "fingerprint", "runs", "first_recorded", "last_recorded")
+"""Keys :meth:`ResultsStore.provenance` adds to each stored provenance document."""
 
 COLUMNS: tuple[str, ...] = (
     "sweep",
@@ -144,6 +180,10 @@ class RunRow:
 assert tuple(f.name for f in fields(RunRow)) == COLUMNS
 
 
+def _json(value: Any) -> str:
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
 def now() -> str:
     """The current UTC time, ISO 8601 with seconds (the ``created`` column)."""
     return datetime.now(UTC).isoformat(timespec="seconds")
@@ -195,6 +235,7 @@ class ResultsStore:
     def __init__(self, conn: sqlite3.Connection, path: Path) -> None:
         self.conn = conn
         self.path = path
+        self._has_provenance = False
 
     # -- opening ------------------------------------------------------------------------------------
 
@@ -258,11 +299,25 @@ class ResultsStore:
             c.executescript(
                 "BEGIN IMMEDIATE;"
                 + _SCHEMA
+                + _PROVENANCE_SCHEMA
                 + f"INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', '{SCHEMA_VERSION}');"
                 f"INSERT OR IGNORE INTO meta (key, value) VALUES ('created', '{now()}');"
                 f"INSERT OR IGNORE INTO meta (key, value) VALUES ('created_by', 'swarmbt {__version__}');"
                 "COMMIT;"
             )
+            self._has_provenance = True
+        elif "provenance" in tables:
+            self._has_provenance = True
+        elif create:
+            # A database from before provenance was recorded: opened for writing, it gains the table
+            # (opened for reading, it is left as it is). If it cannot be added now, the first
+            # insert that records a provenance adds it.
+            try:
+                c.execute(_PROVENANCE_SCHEMA)
+            except sqlite3.OperationalError:
+                pass
+            else:
+                self._has_provenance = True
 
     def close(self) -> None:
         self.conn.close()
@@ -277,26 +332,55 @@ class ResultsStore:
 
     # -- writing ------------------------------------------------------------------------------------
 
-    def insert(self, rows: Sequence[RunRow]) -> int:
+    def insert(self, rows: Sequence[RunRow], *, provenance: Mapping[str, Any] | None = None) -> int:
         """Insert ``rows`` in one transaction; rows whose (hash, seed) exist are skipped.
 
-        Returns how many rows were new. Either every row is committed or, if anything fails or
-        the process is interrupted, none is.
+        ``provenance`` (a :func:`~swarmbt.provenance.provenance` document: what computed the rows)
+        is recorded for each sweep that gained rows, in the same transaction, and counted against
+        the rows it added. Returns how many rows were new. Either every row (and its provenance)
+        is committed or, if anything fails or the process is interrupted, none is.
         """
         if not rows:
             return 0
         c = self.conn
         placeholders = ", ".join("?" for _ in COLUMNS)
         sql = f"INSERT OR IGNORE INTO runs ({', '.join(COLUMNS)}) VALUES ({placeholders})"
-        before = c.total_changes
+        by_sweep: dict[str, list[RunRow]] = {}
+        for r in rows:
+            by_sweep.setdefault(r.sweep, []).append(r)
+        added = 0
         c.execute("BEGIN IMMEDIATE")
         try:
-            c.executemany(sql, [r.to_sql() for r in rows])
+            if provenance is not None and not self._has_provenance:
+                c.execute(_PROVENANCE_SCHEMA)
+            for sweep, members in by_sweep.items():
+                before = c.total_changes
+                c.executemany(sql, [r.to_sql() for r in members])
+                new = c.total_changes - before
+                added += new
+                if provenance is not None and new:
+                    self._record_provenance(sweep, provenance, new)
         except BaseException:
             c.execute("ROLLBACK")
             raise
         c.execute("COMMIT")
-        return c.total_changes - before
+        if provenance is not None:
+            self._has_provenance = True
+        return added
+
+    def _record_provenance(self, sweep: str, document: Mapping[str, Any], runs: int) -> None:
+        doc = dict(document)
+        stamp = now()
+        text = [str(doc.get(key, "")) for key in _PROVENANCE_TEXT]
+        lists = [_json(list(doc.get(key) or [])) for key in _PROVENANCE_LISTS]
+        self.conn.execute(
+            "INSERT INTO provenance (sweep, fingerprint, swarmbt, python, numpy, pymunk, machine, "
+            "cpu_features, cpu_baseline, document, runs, first_recorded, last_recorded) "
+            "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
+            "ON CONFLICT (sweep, fingerprint) DO UPDATE SET "
+            "runs = runs + excluded.runs, last_recorded = excluded.last_recorded",
+            (sweep, fingerprint(doc), *text, *lists, _json(doc), runs, stamp, stamp),
+        )
 
     # -- reading ------------------------------------------------------------------------------------
 
@@ -338,6 +422,40 @@ class ResultsStore:
 
     def meta(self) -> dict[str, str]:
         return {r[0]: r[1] for r in self.conn.execute("SELECT key, value FROM meta")}
+
+    def provenance(self, sweep: str | None = None) -> list[dict[str, Any]]:
+        """What computed the recorded runs: one entry per sweep and distinct provenance.
+
+        Each entry is the provenance document as the worker sent it (``swarmbt``, ``python``,
+        ``numpy``, ``pymunk``, ``cpu_features``, ``machine``, ``cpu_baseline``, ...) plus
+        :data:`PROVENANCE_EXTRA`: ``sweep``, ``fingerprint`` (equal for equal provenances), ``runs``
+        (how many of the sweep's runs it computed), ``first_recorded`` and ``last_recorded`` (UTC,
+        ISO 8601). Oldest first; only ``sweep``'s entries if given. Empty for a database made
+        before provenance was recorded.
+        """
+        exists = self.conn.execute(
+            "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'provenance'"
+        ).fetchone()
+        if exists is None:
+            return []
+        sql = "SELECT sweep, fingerprint, document, runs, first_recorded, last_recorded FROM provenance"
+        params: tuple[str, ...] = ()
+        if sweep is not None:
+            sql += " WHERE sweep = ?"
+            params = (sweep,)
+        sql += " ORDER BY rowid"
+        out: list[dict[str, Any]] = []
+        for r in self.conn.execute(sql, params):
+            entry: dict[str, Any] = json.loads(r["document"])
+            entry.update(
+                sweep=r["sweep"],
+                fingerprint=r["fingerprint"],
+                runs=int(r["runs"]),
+                first_recorded=r["first_recorded"],
+                last_recorded=r["last_recorded"],
+            )
+            out.append(entry)
+        return out
 
     # -- export -------------------------------------------------------------------------------------
 

@@ -9,9 +9,11 @@ What crosses to a worker is a :class:`UnitTask`: the scenario *document* (the me
 YAML data -- plain dicts and lists, so it pickles anywhere), its content hash and the seeds. The
 worker rebuilds the scenario from the document with its own installed swarmbt, checks that the
 content hash matches (a worker running a different swarmbt would otherwise write wrong rows), runs
-the seeds and sends back a :class:`UnitResult`. Workers never see the sweep file, the scenario files
-or the results database: nothing but the task and its result travels, so a cluster needs no shared
-disk.
+the seeds and sends back a :class:`UnitResult`, which carries the worker's own provenance
+(:mod:`swarmbt.provenance`: its versions and CPU features), so the database records what computed
+each run even when the workers are other machines. Workers never see the sweep file, the scenario
+files or the results database: nothing but the task and its result travels, so a cluster needs no
+shared disk.
 
 Units are ordered chunk-first (the first chunk of every cell, then the second ...), so an
 interrupted sweep already holds some runs of every grid point.
@@ -25,11 +27,12 @@ import threading
 import time
 import warnings
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from swarmbt import __version__
 from swarmbt.errors import ScenarioWarning, SwarmBTError
+from swarmbt.provenance import provenance
 from swarmbt.results import RunResult
 from swarmbt.scenario.yamlsafe import PositionMap
 
@@ -74,13 +77,17 @@ class UnitTask:
 
 @dataclass(frozen=True)
 class UnitResult:
-    """What a worker sends back: one result per seed, in seed order, and who produced them."""
+    """What a worker sends back: one result per seed, in seed order, and who produced them.
+
+    ``provenance`` is the worker's :func:`~swarmbt.provenance.provenance`, taken where the worlds ran.
+    """
 
     key: str
     results: tuple[RunResult, ...]
     version: str
     seconds: float
     pid: int
+    provenance: dict[str, Any] = field(default_factory=dict)
 
 
 def split_even(items: Sequence[int], chunk: int) -> list[tuple[int, ...]]:
@@ -182,6 +189,7 @@ def run_unit(task: UnitTask) -> UnitResult:
         version=__version__,
         seconds=time.perf_counter() - started,
         pid=os.getpid(),
+        provenance=provenance(),
     )
 
 
