@@ -21,7 +21,10 @@ class RunResult:
     ``time_found`` is the step at which a robot first touched the food (``None`` if never);
     ``return_rate`` is food units delivered per step between then and the end of the run
     (``None`` if food was never found); ``phases`` maps each phase to the first and last step at
-    which a robot entered it, their spread and how many robots did.
+    which a robot entered it, their spread and how many robots did. ``switches`` lists each colony
+    switch that happened (``from`` → ``to``): the steps the first and the last robot took it, the
+    spread between them, how many robots took it and how many were left behind in ``from`` at the
+    end (:class:`swarmbt.world.metrics.SwitchStats`).
     """
 
     seed: int
@@ -33,6 +36,7 @@ class RunResult:
     phases: dict[str, dict[str, Any]]
     state_digest: str
     steps_run: int
+    switches: list[dict[str, Any]] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -45,6 +49,7 @@ class RunResult:
             "phases": self.phases,
             "state_digest": self.state_digest,
             "steps_run": self.steps_run,
+            "switches": self.switches,
         }
 
 

@@ -251,7 +251,7 @@ class Simulation:
             self.runners[int(p)].halt(ctx, moved_rows[moved_old == p])
         self.bb["phase"][moved_rows] = moved_new
         self.bb["phase_since"][moved_rows] = t
-        self.metrics.observe_switch(t, moved_rows, moved_new)
+        self.metrics.observe_switch(t, moved_rows, moved_old, moved_new)
 
     @property
     def done(self) -> bool:
@@ -284,6 +284,7 @@ class Simulation:
     def results(self) -> list[RunResult]:
         out = []
         delivered = self.bb["delivered"].reshape(self.worlds, self.n).sum(axis=1)
+        phase = self.bb["phase"]
         for w in range(self.worlds):
             tf = int(self.metrics.time_found[w])
             found = tf >= 0
@@ -303,6 +304,7 @@ class Simulation:
                     phases={k: v.to_json() for k, v in self.metrics.phase_stats(w).items()},
                     state_digest=self.digest(w),
                     steps_run=end,
+                    switches=[s.to_json() for s in self.metrics.switch_stats(w, phase[w * self.n : (w + 1) * self.n])],
                 )
             )
         return out

@@ -26,6 +26,28 @@ class PhaseStats:
         return {"first": self.first, "last": self.last, "spread": self.spread, "robots": self.robots}
 
 
+@dataclass
+class SwitchStats:
+    """One colony-level switch of one world, ``from`` → ``to``: when the first and the last robot
+    took it, how many robots did (each counted once), and how many were still in ``from`` at the
+    end of the run (left behind)."""
+
+    source: str
+    target: str
+    first: int
+    last: int
+    robots: int
+    left_behind: int
+
+    @property
+    def spread(self) -> int:
+        return self.last - self.first
+
+    def to_json(self) -> dict[str, Any]:
+        return {"from": self.source, "to": self.target, "first": self.first, "last": self.last,
+                "spread": self.spread, "robots": self.robots, "left_behind": self.left_behind}
+
+
 class Metrics:
     """Accumulates measurements for every world of a batch, step by step."""
 
@@ -41,6 +63,10 @@ class Metrics:
         self.first[:, initial] = 0
         self.last[:, initial] = 0
         self.entered[:, initial, :] = True
+        # every (from, to) switch: first and last step a robot took it, and which robots did
+        self.switch_first = np.full((worlds, p, p), -1, dtype=np.int64)
+        self.switch_last = np.full((worlds, p, p), -1, dtype=np.int64)
+        self.switched = np.zeros((worlds, p, p, n), dtype=bool)
 
     def observe_food(
         self, step: int, at_food: NDArray[np.bool_], phase: NDArray[np.int16], active: NDArray[np.bool_]
@@ -53,14 +79,34 @@ class Metrics:
             first_robot = int(np.flatnonzero(touching[w])[0])
             self.found_phase[w] = int(phase[w * self.n + first_robot])
 
-    def observe_switch(self, step: int, rows: NDArray[np.intp], new_phase: NDArray[np.int16]) -> None:
-        """Record robots ``rows`` entering phases ``new_phase`` at ``step``."""
+    def observe_switch(
+        self, step: int, rows: NDArray[np.intp], old_phase: NDArray[np.int16], new_phase: NDArray[np.int16]
+    ) -> None:
+        """Record robots ``rows`` leaving phases ``old_phase`` for ``new_phase`` at ``step``."""
         worlds, robots = np.divmod(rows, self.n)
-        for w, r, p in zip(worlds.tolist(), robots.tolist(), new_phase.tolist(), strict=True):
+        for w, r, o, p in zip(worlds.tolist(), robots.tolist(), old_phase.tolist(), new_phase.tolist(), strict=True):
             if self.first[w, p] < 0:
                 self.first[w, p] = step
             self.last[w, p] = step
             self.entered[w, p, r] = True
+            if self.switch_first[w, o, p] < 0:
+                self.switch_first[w, o, p] = step
+            self.switch_last[w, o, p] = step
+            self.switched[w, o, p, r] = True
+
+    def switch_stats(self, w: int, final_phase: NDArray[np.int16]) -> list[SwitchStats]:
+        """World ``w``'s colony switches that happened, in the order they first happened;
+        ``final_phase`` is its robots' phases at the end of the run."""
+        o, p = np.nonzero(self.switch_first[w] >= 0)
+        order = np.lexsort((p, o, self.switch_first[w, o, p]))
+        return [
+            SwitchStats(
+                self.phases[int(o[k])], self.phases[int(p[k])], int(self.switch_first[w, o[k], p[k]]),
+                int(self.switch_last[w, o[k], p[k]]), int(self.switched[w, o[k], p[k]].sum()),
+                int(np.count_nonzero(final_phase == o[k])),
+            )
+            for k in order
+        ]
 
     def phase_stats(self, w: int) -> dict[str, PhaseStats]:
         out = {}
