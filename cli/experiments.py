@@ -31,7 +31,7 @@ from rich.table import Table
 from rich.text import Text
 
 from swarmbt.experiments.executors import SweepExecutor
-from swarmbt.experiments.report import NEAR_LIMIT, Report, Series, Stats
+from swarmbt.experiments.report import NEAR_LIMIT, SYNC_STEPS, Report, Series, Stats, SwitchSynchrony
 from swarmbt.experiments.reproduce import Comparison
 from swarmbt.experiments.runner import ScenarioCount, SweepInterrupted, SweepOutcome, SweepProgress
 from swarmbt.experiments.sweepfile import Sweep
@@ -298,7 +298,8 @@ def report(
 
     Per algorithm (scenario): success rate and time food found (mean ± sd) for the food in r1–r3
     (distance ≤ --near) and anywhere; then, per food distance, success rate, time found and return
-    rate. --plots DIR writes the three figures of Fig. 5 as PNG files; --json prints the numbers as
+    rate; then, per algorithm that switches, how synchronously each colony switch spread through
+    the swarm. --plots DIR writes the three figures of Fig. 5 as PNG files; --json prints the numbers as
     one JSON document instead of tables.
 
     Example: `swarmbt report results/hoff2010.sqlite --plots docs/img/hoff2010`
@@ -342,7 +343,7 @@ def _plots(result: Report, folder: Path | None) -> list[Path]:
 
 
 def print_report(result: Report) -> None:
-    """The overall table, then one table per algorithm by food distance."""
+    """The overall table, one table per algorithm by food distance, the reach, switch synchrony."""
     console = output.out()
     if not result.series:
         console.print(Text(f"{result.source}: no runs yet"))
@@ -355,6 +356,7 @@ def print_report(result: Report) -> None:
     ]
     console.print(Text("reach (largest distance with success ≥ threshold): " + "; ".join(reach)),
                   soft_wrap=True)
+    print_switches(result)
     for line in provenance_lines(result):
         console.print(line, soft_wrap=True)
 
@@ -436,6 +438,68 @@ def distance_table(series: Series) -> Table:
     return table
 
 
+def print_switches(result: Report) -> None:
+    """One switch synchrony table per algorithm that switches, and how many runs have none recorded."""
+    console = output.out()
+    for table in switch_tables(result):
+        console.print(table)
+    unrecorded = result.switches_unrecorded
+    if unrecorded:
+        console.print(
+            Text(f"switch synchrony: not recorded for {unrecorded} run{'s' if unrecorded != 1 else ''} (made "
+                 "before swarmbt recorded switches)"),
+            soft_wrap=True,
+        )
+
+
+def switch_tables(result: Report) -> list[Table]:
+    """Per algorithm with switches: each switch's synchrony by food distance, then over all distances."""
+    by_scenario: dict[str, list[SwitchSynchrony]] = {}
+    for entry in result.switches:
+        by_scenario.setdefault(entry.scenario, []).append(entry)
+    return [_switch_table(scenario, entries) for scenario, entries in by_scenario.items()]
+
+
+def _switch_table(scenario: str, entries: list[SwitchSynchrony]) -> Table:
+    table = Table(
+        title=f"{scenario}: switch synchrony",
+        caption="worlds: runs that took the switch, of the runs with switches recorded; spread: steps from "
+        "the first to the last robot taking it (95th percentile: nearest rank); left robots behind: worlds "
+        "ending with robots still in the old phase",
+    )
+    for header, justify in (
+        ("switch", "left"),
+        ("distance (m)", "right"),
+        ("worlds", "right"),
+        ("of", "right"),
+        ("median spread", "right"),
+        ("95th pct spread", "right"),
+        (f"spread ≤ {SYNC_STEPS}", "right"),
+        ("left robots behind", "right"),
+    ):
+        table.add_column(header, justify=justify)  # type: ignore[arg-type]
+    kind: tuple[str, str] | None = None
+    for e in entries:
+        label = ""
+        if (e.source, e.target) != kind:
+            if kind is not None:
+                table.add_section()
+            kind = (e.source, e.target)
+            label = f"{e.source} → {e.target}"
+        table.add_row(
+            label,
+            "all" if e.food_distance is None else f"{e.food_distance:g}",
+            str(e.worlds),
+            str(e.recorded),
+            "—" if e.median_spread is None else f"{e.median_spread:g}",
+            "—" if e.p95_spread is None else str(e.p95_spread),
+            _pct(e.share_within),
+            str(e.left_behind_worlds),
+            style="bold" if e.food_distance is None else None,
+        )
+    return table
+
+
 def _phases(st: Stats) -> str:
     return ", ".join(f"{k} {v}" for k, v in st.found_in_phase.items()) or "—"
 
@@ -473,7 +537,8 @@ def reproduce(
     hoff2010 runs the shipped sweep (gradient, sweeper and adaptive × food distance 1–4 m in
     0.25 m steps × RUNS seeds) into a resumable database, then prints the paper's table beside ours,
     the region boundaries our runs show (r2: gradient still succeeds in half its runs; r3: sweeper
-    does) and the phase in which the adaptive swarm found the food at each distance.
+    does), the phase in which the adaptive swarm found the food at each distance, and how
+    synchronously the adaptive swarm's switches spread through it.
 
     Example: `swarmbt reproduce hoff2010 --runs 100 --workers 2 --plots docs/img/hoff2010`
     """
@@ -504,6 +569,7 @@ def reproduce(
         console.print(adaptive_table(comparison))
     for series in result.series:
         console.print(distance_table(series))
+    print_switches(result)
     for line in provenance_lines(result):
         console.print(line, soft_wrap=True)
     for p in written:

@@ -19,6 +19,16 @@ computes exactly those numbers from the rows of a results database:
 * ``reach`` is the largest distance whose success rate is at least ``threshold`` (50%): for the
   gradient scenario that is the edge of r2, for the sweeper the edge of r3.
 
+The report also measures how synchronously each colony-level switch spread through the swarm
+(:class:`SwitchSynchrony`): per algorithm (scenario name), switch ``from`` → ``to`` and food
+distance, and over all distances, in how many worlds the switch happened, the median and the 95th
+percentile of its *spread* (steps between the first and the last robot taking it), the share of
+those worlds whose spread was at most ``SYNC_STEPS`` (20) steps, and how many left robots behind
+in ``from`` at the end of the run. The 95th percentile is the nearest-rank one: of ``n`` spreads in
+increasing order, the ``ceil(0.95 n)``-th. Runs recorded before swarmbt stored switches
+(``switches`` NULL) are left out of these numbers and counted as not recorded: they are not runs
+without a switch.
+
 A report read from a database also carries the database's provenance entries for its sweeps (what
 computed the runs: :meth:`~swarmbt.experiments.store.ResultsStore.provenance`);
 :func:`distinct_provenance` merges the entries of equal provenance, and more than one distinct
@@ -39,13 +49,18 @@ from .store import PROVENANCE_EXTRA, ResultsStore, RunRow
 __all__ = [
     "DISTANCE_KEY",
     "NEAR_LIMIT",
+    "SYNC_STEPS",
     "Report",
     "Series",
     "Stats",
+    "SwitchSynchrony",
     "build_report",
     "distinct_provenance",
     "load_report",
     "mean_sd",
+    "median",
+    "nearest_rank",
+    "switch_synchrony",
 ]
 
 NEAR_LIMIT = 3.0
@@ -53,6 +68,8 @@ NEAR_LIMIT = 3.0
 SUCCESS_THRESHOLD = 0.5
 """A scenario "works" at a distance when at least this fraction of its runs find the food."""
 DISTANCE_KEY = "world.food.distance"
+SYNC_STEPS = 20
+"""A switch is "synchronous" in a world when its spread (last robot − first robot) is at most this."""
 
 
 def mean_sd(values: Sequence[float]) -> tuple[float | None, float | None]:
@@ -64,6 +81,29 @@ def mean_sd(values: Sequence[float]) -> tuple[float | None, float | None]:
         return mean, 0.0
     var = math.fsum((v - mean) ** 2 for v in values) / (len(values) - 1)
     return mean, math.sqrt(var)
+
+
+def median(values: Sequence[float]) -> float | None:
+    """The median (the mean of the two middle values for an even count); ``None`` for no values."""
+    if not values:
+        return None
+    ordered = sorted(values)
+    mid = len(ordered) // 2
+    if len(ordered) % 2:
+        return float(ordered[mid])
+    return (ordered[mid - 1] + ordered[mid]) / 2
+
+
+def nearest_rank(values: Sequence[int], percent: float) -> int | None:
+    """The nearest-rank ``percent``-th percentile: the ``ceil(percent/100 · n)``-th smallest value.
+
+    Always one of ``values`` (never interpolated); ``None`` for no values.
+    """
+    if not values:
+        return None
+    ordered = sorted(values)
+    rank = max(1, math.ceil(percent * len(ordered) / 100))
+    return ordered[min(rank, len(ordered)) - 1]
 
 
 @dataclass(frozen=True)
@@ -144,6 +184,100 @@ class Series:
 
 
 @dataclass(frozen=True)
+class SwitchSynchrony:
+    """How synchronously one colony switch (``source`` → ``target``) of one algorithm happened.
+
+    Over the runs of ``scenario`` at ``food_distance`` (``None``: at every distance) whose switches
+    were recorded (``recorded`` runs): ``worlds`` is how many of them took the switch; the spreads
+    (steps from the first to the last robot taking it) of those worlds give ``median_spread``,
+    ``p95_spread`` (nearest rank) and ``within`` (spread ≤ :data:`SYNC_STEPS`); ``left_behind_worlds``
+    counts the worlds that ended with robots still in ``source``.
+    """
+
+    scenario: str
+    source: str
+    target: str
+    food_distance: float | None
+    recorded: int
+    worlds: int
+    median_spread: float | None
+    p95_spread: int | None
+    within: int
+    left_behind_worlds: int
+
+    @property
+    def share_within(self) -> float | None:
+        """The share of the worlds that took the switch whose spread was ≤ :data:`SYNC_STEPS`."""
+        return self.within / self.worlds if self.worlds else None
+
+    @classmethod
+    def of(
+        cls, scenario: str, source: str, target: str, food_distance: float | None, rows: Sequence[RunRow]
+    ) -> SwitchSynchrony:
+        """The numbers of ``rows`` (runs without recorded switches are not counted)."""
+        recorded = [r for r in rows if r.switches is not None]
+        taken = [
+            s for r in recorded for s in r.switches or () if s.get("from") == source and s.get("to") == target
+        ]
+        spreads = [int(s["spread"]) for s in taken]
+        return cls(
+            scenario=scenario,
+            source=source,
+            target=target,
+            food_distance=food_distance,
+            recorded=len(recorded),
+            worlds=len(taken),
+            median_spread=median(spreads),
+            p95_spread=nearest_rank(spreads, 95),
+            within=sum(1 for v in spreads if v <= SYNC_STEPS),
+            left_behind_worlds=sum(1 for s in taken if int(s.get("left_behind") or 0) > 0),
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "scenario": self.scenario,
+            "from": self.source,
+            "to": self.target,
+            "food_distance": self.food_distance,
+            "recorded": self.recorded,
+            "worlds": self.worlds,
+            "median_spread": self.median_spread,
+            "p95_spread": self.p95_spread,
+            "within_20": self.within,
+            "share_within_20": self.share_within,
+            "left_behind_worlds": self.left_behind_worlds,
+        }
+
+
+def switch_synchrony(rows: Iterable[RunRow]) -> tuple[SwitchSynchrony, ...]:
+    """The synchrony of every switch that occurs in ``rows``.
+
+    Per scenario (first-seen order) and switch kind (in the order the colony takes them: by the
+    earliest step any world took it), one entry per food distance with recorded runs, in increasing
+    order, then the all-distances entry (``food_distance`` ``None``). A distance at which the switch
+    never happened has an entry with ``worlds`` 0. A scenario with no recorded switch has none.
+    """
+    by_scenario: dict[str, list[RunRow]] = {}
+    for r in rows:
+        if r.switches is not None:
+            by_scenario.setdefault(r.scenario, []).append(r)
+    out: list[SwitchSynchrony] = []
+    for scenario, members in by_scenario.items():
+        earliest: dict[tuple[str, str], int] = {}
+        for r in members:
+            for s in r.switches or ():
+                kind = (str(s["from"]), str(s["to"]))
+                earliest[kind] = min(earliest.get(kind, int(s["first"])), int(s["first"]))
+        by_d: dict[float, list[RunRow]] = {}
+        for r in members:
+            by_d.setdefault(round(r.food_distance, 9), []).append(r)
+        for source, target in sorted(earliest, key=lambda k: (earliest[k], k)):
+            out.extend(SwitchSynchrony.of(scenario, source, target, d, by_d[d]) for d in sorted(by_d))
+            out.append(SwitchSynchrony.of(scenario, source, target, None, members))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
 class Report:
     """Every series of a results database and what the numbers were computed over."""
 
@@ -158,6 +292,10 @@ class Report:
     """The stored provenance entries of the report's sweeps (empty if none were recorded)."""
     unrecorded: int | None = None
     """Runs with no recorded provenance (made before swarmbt recorded it); ``None`` if not known."""
+    switches: tuple[SwitchSynchrony, ...] = ()
+    """The synchrony of every colony switch that occurs (see :func:`switch_synchrony`)."""
+    switches_unrecorded: int = 0
+    """Runs whose switches were not recorded (made before swarmbt recorded them)."""
 
     def get(self, label: str) -> Series | None:
         for s in self.series:
@@ -181,6 +319,8 @@ class Report:
             "distances": list(self.distances),
             "algorithms": {s.label: s.to_json() for s in self.series},
             "provenance": [dict(p) for p in self.provenance],
+            "switches": [s.to_json() for s in self.switches],
+            "switches_unrecorded": self.switches_unrecorded,
         }
 
     @property
@@ -275,6 +415,8 @@ def build_report(
         sweeps=tuple(sweeps),
         versions=tuple(sorted(versions)),
         source=source,
+        switches=switch_synchrony(all_rows),
+        switches_unrecorded=sum(1 for r in all_rows if r.switches is None),
     )
 
 

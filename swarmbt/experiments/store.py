@@ -20,7 +20,7 @@ The layout (``schema_version`` 1; see docs/experiments.md)::
 
     runs(id, sweep, scenario, scenario_file, scenario_hash, grid, food_distance, seed, steps,
          found, time_found, returned, return_rate, found_in_phase, phases, state_digest,
-         steps_run, swarmbt_version, created)
+         steps_run, swarmbt_version, created, switches)
     provenance(sweep, fingerprint, swarmbt, python, numpy, pymunk, machine, cpu_features,
                cpu_baseline, document, runs, first_recorded, last_recorded)
     meta(key, value)
@@ -28,6 +28,12 @@ The layout (``schema_version`` 1; see docs/experiments.md)::
 The ``provenance`` table is additive: a database made before it existed has the same schema
 version, is read as it is (no provenance recorded), and gets the table when it is next opened for
 writing. Older swarmbt versions ignore the table.
+
+The ``switches`` column (JSON: the run's colony switches, :attr:`RunResult.switches`) is additive in
+the same way: a database made before it is read with every run's switches ``None`` (not recorded,
+which is not the same as ``[]``, no switch happened), and gets the column (``ALTER TABLE runs ADD
+COLUMN switches TEXT``, NULL in its old rows) when it is next opened for writing or written to.
+Older swarmbt versions leave it NULL in the rows they add.
 """
 
 from __future__ import annotations
@@ -75,6 +81,7 @@ CREATE TABLE IF NOT EXISTS runs (
     steps_run       INTEGER NOT NULL,
     swarmbt_version TEXT    NOT NULL,
     created         TEXT    NOT NULL,
+    switches        TEXT,
     UNIQUE (scenario_hash, seed)
 );
 CREATE INDEX IF NOT EXISTS runs_by_scenario ON runs (scenario, food_distance);
@@ -123,7 +130,10 @@ COLUMNS: tuple[str, ...] = (
     "steps_run",
     "swarmbt_version",
     "created",
+    "switches",
 )
+_JSON_COLUMNS = frozenset({"grid", "phases", "switches"})
+_ADD_SWITCHES = "ALTER TABLE runs ADD COLUMN switches TEXT"
 
 
 @dataclass(frozen=True)
@@ -132,7 +142,9 @@ class RunRow:
 
     ``grid`` holds the cell's grid values by dotted key; ``food_distance`` is the scenario's
     ``world.food.distance`` after the grid (whether or not the grid varies it); ``steps`` is the
-    step cap, ``steps_run`` the steps the world actually ran.
+    step cap, ``steps_run`` the steps the world actually ran. ``switches`` lists the run's colony
+    switches (``from``, ``to``, ``first``, ``last``, ``spread``, ``robots``, ``left_behind``); it is
+    ``None`` for a run recorded before swarmbt stored them.
     """
 
     sweep: str
@@ -153,6 +165,7 @@ class RunRow:
     steps_run: int
     swarmbt_version: str
     created: str
+    switches: list[dict[str, Any]] | None = None
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -161,7 +174,7 @@ class RunRow:
         values = []
         for name in COLUMNS:
             v = getattr(self, name)
-            if name in ("grid", "phases"):
+            if name in _JSON_COLUMNS and v is not None:
                 v = json.dumps(v, sort_keys=True, separators=(",", ":"), allow_nan=False)
             elif name == "found":
                 v = int(bool(v))
@@ -173,6 +186,8 @@ class RunRow:
         data = {name: row[name] for name in COLUMNS}
         data["grid"] = json.loads(data["grid"])
         data["phases"] = json.loads(data["phases"])
+        if data["switches"] is not None:
+            data["switches"] = json.loads(data["switches"])
         data["found"] = bool(data["found"])
         return cls(**data)
 
@@ -222,6 +237,7 @@ def row_from_result(
         steps_run=result.steps_run,
         swarmbt_version=version,
         created=created if created is not None else now(),
+        switches=[dict(s) for s in result.switches],
     )
 
 
@@ -236,6 +252,7 @@ class ResultsStore:
         self.conn = conn
         self.path = path
         self._has_provenance = False
+        self._has_switches = False
 
     # -- opening ------------------------------------------------------------------------------------
 
@@ -306,7 +323,14 @@ class ResultsStore:
                 "COMMIT;"
             )
             self._has_provenance = True
-        elif "provenance" in tables:
+            self._has_switches = True
+            return
+        self._has_switches = self._runs_has_switches()
+        if create and not self._has_switches:
+            # A database from before switches were recorded: opened for writing, it gains the
+            # column (NULL in its old rows). If it cannot be added now, the first insert adds it.
+            self._add_switches()
+        if "provenance" in tables:
             self._has_provenance = True
         elif create:
             # A database from before provenance was recorded: opened for writing, it gains the table
@@ -318,6 +342,26 @@ class ResultsStore:
                 pass
             else:
                 self._has_provenance = True
+
+    def _runs_has_switches(self) -> bool:
+        return any(r[1] == "switches" for r in self.conn.execute("PRAGMA table_info(runs)"))
+
+    def _add_switches(self) -> None:
+        """Add the ``switches`` column unless it is there (another writer may have just added it)."""
+        try:
+            self.conn.execute(_ADD_SWITCHES)
+        except sqlite3.OperationalError:
+            self._has_switches = self._runs_has_switches()
+        else:
+            self._has_switches = True
+
+    def _select(self) -> str:
+        """The ``SELECT`` of every column of ``runs``; ``NULL AS switches`` on a database without it."""
+        if self._has_switches:
+            names = COLUMNS
+        else:
+            names = tuple("NULL AS switches" if name == "switches" else name for name in COLUMNS)
+        return f"SELECT {', '.join(names)} FROM runs ORDER BY id"
 
     def close(self) -> None:
         self.conn.close()
@@ -353,6 +397,8 @@ class ResultsStore:
         try:
             if provenance is not None and not self._has_provenance:
                 c.execute(_PROVENANCE_SCHEMA)
+            if not self._has_switches and not self._runs_has_switches():
+                c.execute(_ADD_SWITCHES)
             for sweep, members in by_sweep.items():
                 before = c.total_changes
                 c.executemany(sql, [r.to_sql() for r in members])
@@ -364,6 +410,7 @@ class ResultsStore:
             c.execute("ROLLBACK")
             raise
         c.execute("COMMIT")
+        self._has_switches = True
         if provenance is not None:
             self._has_provenance = True
         return added
@@ -413,7 +460,7 @@ class ResultsStore:
         return list(self.iter_rows())
 
     def iter_rows(self) -> Iterator[RunRow]:
-        for r in self.conn.execute(f"SELECT {', '.join(COLUMNS)} FROM runs ORDER BY id"):
+        for r in self.conn.execute(self._select()):
             yield RunRow.from_sql(r)
 
     def versions(self) -> list[str]:
@@ -460,7 +507,7 @@ class ResultsStore:
     # -- export -------------------------------------------------------------------------------------
 
     def export_csv(self, path: str | Path) -> int:
-        """Write every run to a CSV file (the table's columns; grid and phases as JSON text).
+        """Write every run to a CSV file (the table's columns; grid, phases and switches as JSON text).
 
         Returns the number of rows written.
         """
@@ -470,7 +517,7 @@ class ResultsStore:
             with p.open("w", newline="", encoding="utf-8") as fh:
                 writer = csv.writer(fh)
                 writer.writerow(COLUMNS)
-                for r in self.conn.execute(f"SELECT {', '.join(COLUMNS)} FROM runs ORDER BY id"):
+                for r in self.conn.execute(self._select()):
                     writer.writerow(["" if v is None else v for v in tuple(r)])
                     n += 1
         except OSError as exc:
@@ -505,9 +552,10 @@ class ResultsStore:
             "steps_run": pa.int64(),
             "swarmbt_version": pa.string(),
             "created": pa.string(),
+            "switches": pa.string(),
         }
         columns: dict[str, list[Any]] = {name: [] for name in COLUMNS}
-        for r in self.conn.execute(f"SELECT {', '.join(COLUMNS)} FROM runs ORDER BY id"):
+        for r in self.conn.execute(self._select()):
             for name in COLUMNS:
                 v = r[name]
                 columns[name].append(bool(v) if name == "found" else v)
