@@ -98,8 +98,10 @@ class ClockForce(Node):
     A puller is a robot with a compass (its compass reading is not NaN); the compass gives its
     heading anticlockwise from east, which turns north (world +y) into the robot's own frame.
     T = period_base + period_per_hop × the robot's own value of ``signal`` (its hop count to the
-    nest; 0, unknown, gives period_base). The force uses θ before this tick's advance, so a fresh
-    clock pulls due north first.
+    nest). While that value is 0 (the puller knows no way to the nest, so neither the length of
+    the line nor where it stands on it) the force still pulls but θ does not advance: the clock
+    counts only turns the line can have made. The force uses θ before this tick's advance, so a
+    fresh clock pulls due north first.
     """
 
     name = "clock_force"
@@ -107,7 +109,9 @@ class ClockForce(Node):
 
     class Params(NodeParams):
         c: float = Field(default=0.3, ge=0.0, description="size of the clock force")
-        period_base: float = Field(default=600.0, gt=0.0, description="steps per turn at hop count 0")
+        period_base: float = Field(
+            default=600.0, gt=0.0, description="steps per turn before the per-hop part (the clock stops at hop count 0)"
+        )
         period_per_hop: float = Field(
             default=200.0, ge=0.0, description="extra steps per turn for each hop between puller and nest"
         )
@@ -142,7 +146,11 @@ class ClockForce(Node):
         sin, cos = pmath.sincos(direction)
         ctx.bb["force_x"][rows] += c * cos
         ctx.bb["force_y"][rows] += c * sin
-        clock[rows] = theta + TWO_PI / self.period(ctx.bb[p.signal][rows])
+        hops = ctx.bb[p.signal][rows]
+        # the hand only moves while the puller knows its place on the line: a puller cut off from
+        # the nest gradient (hop count 0) cannot tell how long the line is, so its clock stops
+        # rather than run at the fastest period and count turns the line never made
+        clock[rows] = np.where(hops > 0, theta + TWO_PI / self.period(hops), theta)
         return verdict(has)
 
 

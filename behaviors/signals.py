@@ -74,10 +74,13 @@ class SignalZeroFor(Node):
 
 @register
 class HearsSignal(Node):
-    """SUCCESS when some neighbour heard this step broadcasts a non-zero value of ``signal``.
+    """SUCCESS when some neighbour heard this step broadcasts a non-zero value of ``signal``
+    (at most ``at_most``, when given).
 
     Only relays broadcast a signal, so this asks "does a neighbour that relays it know of a
     source?" -- e.g. a sweeping robot that hears a food gradient leaves the sweep to fetch food.
+    With ``at_most: 1`` it asks whether a neighbour *is* a source: a beacon hearing another beacon
+    at the nest (nest gradient 1) knows the nest keeps its anchor if it leaves.
     """
 
     name = "hears_signal"
@@ -86,6 +89,9 @@ class HearsSignal(Node):
 
     class Params(NodeParams):
         signal: str = Field(description="a gradient or flood declared under signals:")
+        at_most: int | None = Field(
+            default=None, ge=1, description="count only values up to this (1: the neighbour is a source)"
+        )
 
     params: Params
 
@@ -93,7 +99,11 @@ class HearsSignal(Node):
         require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return verdict(row_any(neighbours(ctx, idx) & (sent(ctx, idx, self.params.signal) != 0)))
+        values = sent(ctx, idx, self.params.signal)
+        heard = neighbours(ctx, idx) & (values != 0)
+        if self.params.at_most is not None:
+            heard &= values <= self.params.at_most
+        return verdict(row_any(heard))
 
 
 @register

@@ -465,7 +465,8 @@ def _switch_table(scenario: str, entries: list[SwitchSynchrony]) -> Table:
         title=f"{scenario}: switch synchrony",
         caption="worlds: runs that took the switch, of the runs with switches recorded; spread: steps from "
         "the first to the last robot taking it (95th percentile: nearest rank); left robots behind: worlds "
-        "ending with robots still in the old phase",
+        "ending with robots still in the old phase; split network: worlds whose radio network was in "
+        f"several parts when the first robot switched (in brackets: of those slower than {SYNC_STEPS} steps)",
     )
     for header, justify in (
         ("switch", "left"),
@@ -476,6 +477,7 @@ def _switch_table(scenario: str, entries: list[SwitchSynchrony]) -> Table:
         ("95th pct spread", "right"),
         (f"spread ≤ {SYNC_STEPS}", "right"),
         ("left robots behind", "right"),
+        ("split network", "right"),
     ):
         table.add_column(header, justify=justify)  # type: ignore[arg-type]
     kind: tuple[str, str] | None = None
@@ -495,6 +497,7 @@ def _switch_table(scenario: str, entries: list[SwitchSynchrony]) -> Table:
             "—" if e.p95_spread is None else str(e.p95_spread),
             _pct(e.share_within),
             str(e.left_behind_worlds),
+            f"{e.split_worlds} ({e.late_split_worlds})",
             style="bold" if e.food_distance is None else None,
         )
     return table

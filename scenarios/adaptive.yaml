@@ -5,14 +5,18 @@ steps: 17000
 stop: {after_found: 1000}
 signals:
   walker_gradient: {gradient: {source: hears_walker, relay: beacon, max_hops: 8}}
+  sweeping: {flood: {}}   # raised by every robot in the sweeper phase: the news that the sweep began
   give_up: {flood: {}}
 phases:
   initial: gradient
   gradient:
     tree: gradient
     switch:
-      - to: sweeper
-        when: {signal: walker_gradient, zero_for: 20}
+      - to: sweeper   # no walker heard of for 20 steps (in the field that knows the nest), or the news
+        when:
+          any:
+            - all: [{signal: walker_gradient, zero_for: 20}, {signal: nest_gradient, above: 0}]
+            - {flood: sweeping}
   sweeper:
     tree: adaptive_sweeper
     switch:

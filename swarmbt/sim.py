@@ -251,7 +251,7 @@ class Simulation:
             self.runners[int(p)].halt(ctx, moved_rows[moved_old == p])
         self.bb["phase"][moved_rows] = moved_new
         self.bb["phase_since"][moved_rows] = t
-        self.metrics.observe_switch(t, moved_rows, moved_old, moved_new)
+        self.metrics.observe_switch(t, moved_rows, moved_old, moved_new, ctx.radio.heard)
 
     @property
     def done(self) -> bool:

@@ -69,32 +69,33 @@ def _run_until(sim: Simulation, done, limit: int) -> int:
     raise AssertionError(f"condition not reached in {limit} steps")
 
 
-def test_adaptive_switches_every_robot_to_sweeper_when_no_walkers_are_left() -> None:
-    sim = _sim("adaptive", [0, 1, 2], "world.food.distance=4.5")
+def test_adaptive_switches_every_robot_to_sweeper_together_when_no_walkers_are_left() -> None:
+    sim = _sim("adaptive", [0, 1, 2, 3, 4, 5], "world.food.distance=4.5")
     sweeper = sim.machine.names.index("sweeper")
     walker = sim.scenario.swarm.roles.index("walker")
-    walkers_at_switch: list[int] = []
+    n = sim.n
+    starters: list[tuple[int, int]] = []  # (world, walkers that world's starters could have heard of)
 
     def all_switched(s: Simulation) -> bool:
         phase = s.bb["phase"]
         just = (phase == sweeper) & (s.bb["phase_since"] == s.step_count)
-        if just.any():
-            # walkers still in the gradient phase, in the worlds where robots just switched
-            worlds = np.unique(s.world_of[just])
-            left = (s.bb["role"] == walker) & (phase == 0) & np.isin(s.world_of, worlds)
-            walkers_at_switch.append(int(left.sum()))
+        for w in np.unique(s.world_of[just]):
+            rows = slice(w * n, (w + 1) * n)
+            if int((phase[rows] == sweeper).sum()) == int(just[rows].sum()):  # the world's first switch
+                # a starter knew the nest gradient and had heard of no walker for 20 steps
+                starts = np.flatnonzero(just[rows])
+                assert (s.bb["nest_gradient"][rows][starts] > 0).all()
+                assert (s.bb["walker_gradient.zero_for"][rows][starts] >= 20).all()
+                starters.append((int(w), int((s.bb["role"][rows] == walker).sum())))
         return bool((phase == sweeper).all())
 
     _run_until(sim, all_switched, 4000)
-    since = sim.bb["phase_since"].reshape(3, -1)
-    for w, r in enumerate(sim.results()):
-        assert r.phases["sweeper"]["robots"] == 20
-        # robots go in large groups at nearly the same step: the groups that hear each other
-        biggest = max(int((np.abs(since[w] - t) <= 20).sum()) for t in since[w])
-        assert biggest >= 10
-    # almost always nobody is left walking when a group switches (a walker cut off from the
-    # others cannot be known about: robots know only what they hear)
-    assert np.mean([n == 0 for n in walkers_at_switch]) >= 0.5
+    assert sorted(w for w, _ in starters) == list(range(6))
+    for r in sim.results():
+        (switch,) = [x for x in r.switches if x["from"] == "gradient"]
+        assert switch["to"] == "sweeper" and switch["robots"] == 20 and switch["left_behind"] == 0
+        if switch["components"] == 1:  # one radio network: the news reaches everyone in a few hops
+            assert switch["spread"] <= 20
 
 
 def test_adaptive_pullers_flood_random_walk_after_two_sweeps() -> None:
@@ -127,13 +128,15 @@ def _found(name: str, distance: float, seeds: int, steps: int) -> list:
     return run_seeds(sc.model, sc.trees, range(seeds), steps=steps)
 
 
-def test_gradient_finds_near_food_fast_and_far_food_never() -> None:
+def test_gradient_finds_near_food_fast_and_far_food_only_by_a_stray_walker() -> None:
     near = _found("gradient", 0.75, 6, 1500)
-    far = _found("gradient", 3.0, 6, 1500)
+    far = _found("gradient", 4.0, 10, 1500)
     assert sum(r.found for r in near) >= 5
     assert all(r.time_found < 300 for r in near if r.found)
     assert sum(r.returned for r in near) > 50  # walkers carry food home along the field
-    assert not any(r.found for r in far)
+    # the beacon field never reaches 4 m; a walker that never found a place in it may wander there
+    assert sum(r.found for r in far) <= 2
+    assert all(r.time_found > 300 for r in far if r.found)
 
 
 def test_random_walk_finds_near_food() -> None:
@@ -169,18 +172,23 @@ def test_garbage_in_the_metrics_changes_nothing_the_robots_do(monkeypatch) -> No
     assert [r.state_digest for r in clean] == [r.state_digest for r in dirty]
 
 
-def test_walkers_become_beacons_only_hearing_one_or_two_beacons_or_none_at_the_nest_or_food() -> None:
+def test_walkers_become_beacons_only_hearing_one_or_two_beacons_or_at_the_nest_or_food() -> None:
     sim = _sim("gradient", [6, 7], "world.food.distance=1.0")
     beacon = sim.scenario.swarm.roles.index("beacon")
     for _ in range(300):
         before = sim.bb["role"].copy()
         sent = sim.messages["role"].copy()
+        sent_nest = sim.messages["nest_gradient"].copy()
         sim.step()
         ctx = sim.last_ctx
         assert ctx is not None
-        heard = (ctx.radio.heard & (sent[ctx.radio.world_of] == beacon)).sum(1)
+        from_beacons = ctx.radio.heard & (sent[ctx.radio.world_of] == beacon)
+        heard = from_beacons.sum(1)
+        nest_values = sent_nest[ctx.radio.world_of]
+        knows_nest = (from_beacons & (nest_values > 0)).any(1)  # a beacon that knows the way home
+        nest_beacon = (from_beacons & (nest_values == 1)).any(1)  # a beacon at the nest
         joined = (before != beacon) & (sim.bb["role"] == beacon)
-        ok = ((heard >= 1) & (heard <= 2)) | ((heard == 0) & ctx.senses.at_nest) | ctx.senses.at_food
+        ok = ((heard >= 1) & (heard <= 2) & knows_nest) | (~nest_beacon & ctx.senses.at_nest) | ctx.senses.at_food
         assert ok[joined].all()
 
 

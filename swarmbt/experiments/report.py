@@ -191,7 +191,11 @@ class SwitchSynchrony:
     were recorded (``recorded`` runs): ``worlds`` is how many of them took the switch; the spreads
     (steps from the first to the last robot taking it) of those worlds give ``median_spread``,
     ``p95_spread`` (nearest rank) and ``within`` (spread ≤ :data:`SYNC_STEPS`); ``left_behind_worlds``
-    counts the worlds that ended with robots still in ``source``.
+    counts the worlds that ended with robots still in ``source``. ``split_worlds`` counts the worlds
+    whose radio network was in more than one part when the first robot switched, and
+    ``late_split_worlds`` those of the worlds slower than :data:`SYNC_STEPS` that were split: a
+    signal cannot reach a robot it has no radio path to, so only those late worlds are explained
+    by the network.
     """
 
     scenario: str
@@ -204,6 +208,8 @@ class SwitchSynchrony:
     p95_spread: int | None
     within: int
     left_behind_worlds: int
+    split_worlds: int = 0
+    late_split_worlds: int = 0
 
     @property
     def share_within(self) -> float | None:
@@ -231,6 +237,10 @@ class SwitchSynchrony:
             p95_spread=nearest_rank(spreads, 95),
             within=sum(1 for v in spreads if v <= SYNC_STEPS),
             left_behind_worlds=sum(1 for s in taken if int(s.get("left_behind") or 0) > 0),
+            split_worlds=sum(1 for s in taken if int(s.get("components") or 1) > 1),
+            late_split_worlds=sum(
+                1 for s in taken if int(s.get("components") or 1) > 1 and int(s["spread"]) > SYNC_STEPS
+            ),
         )
 
     def to_json(self) -> dict[str, Any]:
@@ -246,6 +256,8 @@ class SwitchSynchrony:
             "within_20": self.within,
             "share_within_20": self.share_within,
             "left_behind_worlds": self.left_behind_worlds,
+            "split_worlds": self.split_worlds,
+            "late_split_worlds": self.late_split_worlds,
         }
 
 

@@ -1,7 +1,9 @@
 # A beacon of the gradient algorithm (paper 3.1.1): stands still and relays the gradients.
 # With more than 4 beacons in earshot it becomes a walker with a 20 % chance each step (the chance
 # keeps beacons that all hear each other from leaving together and opening a hole in the field).
-# A beacon touching the food is the food gradient's source and stays.
+# A beacon touching the food is the food gradient's source and stays. A beacon touching the nest
+# is the nest gradient's source: it leaves only while it hears another beacon at the nest (a
+# neighbour broadcasting nest gradient 1), so the nest keeps an anchor and food can come home.
 sequence:
   - role_is: beacon
   - selector:
@@ -9,6 +11,10 @@ sequence:
         sequence:
           - hears_role: {role: beacon, at_least: 5}
           - inverter: at_food
+          - label: "the nest keeps a beacon"
+            selector:
+              - inverter: at_nest
+              - hears_signal: {signal: nest_gradient, at_most: 1}
           - chance: 0.2
           - set_role: walker
       - hold_position

@@ -17,14 +17,15 @@ sequence:
           - inverter: {hears_signal: food_gradient}
           - set_role: beacon
       - pick_up_food
-      - label: "walker -> beacon: only 1 or 2 beacons heard"
+      - label: "walker -> beacon: only 1 or 2 beacons heard, and they know the way to the nest"
         sequence:
           - hears_role: {role: beacon, at_least: 1, at_most: 2}
+          - hears_signal: nest_gradient
           - set_role: beacon
-      - label: "first beacons: at the nest, no beacon yet"
+      - label: "nest beacons: at the nest, no beacon there yet"
         sequence:
           - at_nest
-          - hears_role: {role: beacon, at_most: 0}
+          - inverter: {hears_signal: {signal: nest_gradient, at_most: 1}}
           - chance: 0.2
           - set_role: beacon
       - follow_gradient: food_gradient

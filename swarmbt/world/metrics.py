@@ -8,6 +8,8 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 
 @dataclass
@@ -29,8 +31,10 @@ class PhaseStats:
 @dataclass
 class SwitchStats:
     """One colony-level switch of one world, ``from`` → ``to``: when the first and the last robot
-    took it, how many robots did (each counted once), and how many were still in ``from`` at the
-    end of the run (left behind)."""
+    took it, how many robots did (each counted once), how many were still in ``from`` at the end of
+    the run (left behind), and into how many parts the radio network fell at the step the first
+    robot switched (1: everyone could hear everyone through relays; more: the colony was split,
+    and a signal could not have reached every robot)."""
 
     source: str
     target: str
@@ -38,6 +42,7 @@ class SwitchStats:
     last: int
     robots: int
     left_behind: int
+    components: int
 
     @property
     def spread(self) -> int:
@@ -45,7 +50,8 @@ class SwitchStats:
 
     def to_json(self) -> dict[str, Any]:
         return {"from": self.source, "to": self.target, "first": self.first, "last": self.last,
-                "spread": self.spread, "robots": self.robots, "left_behind": self.left_behind}
+                "spread": self.spread, "robots": self.robots, "left_behind": self.left_behind,
+                "components": self.components}
 
 
 class Metrics:
@@ -67,6 +73,7 @@ class Metrics:
         self.switch_first = np.full((worlds, p, p), -1, dtype=np.int64)
         self.switch_last = np.full((worlds, p, p), -1, dtype=np.int64)
         self.switched = np.zeros((worlds, p, p, n), dtype=bool)
+        self.switch_components = np.zeros((worlds, p, p), dtype=np.int64)
 
     def observe_food(
         self, step: int, at_food: NDArray[np.bool_], phase: NDArray[np.int16], active: NDArray[np.bool_]
@@ -80,9 +87,15 @@ class Metrics:
             self.found_phase[w] = int(phase[w * self.n + first_robot])
 
     def observe_switch(
-        self, step: int, rows: NDArray[np.intp], old_phase: NDArray[np.int16], new_phase: NDArray[np.int16]
+        self,
+        step: int,
+        rows: NDArray[np.intp],
+        old_phase: NDArray[np.int16],
+        new_phase: NDArray[np.int16],
+        heard: NDArray[np.bool_],
     ) -> None:
-        """Record robots ``rows`` leaving phases ``old_phase`` for ``new_phase`` at ``step``."""
+        """Record robots ``rows`` leaving phases ``old_phase`` for ``new_phase`` at ``step``;
+        ``heard`` is who heard whom this step, (worlds × n, n), for the network's parts."""
         worlds, robots = np.divmod(rows, self.n)
         for w, r, o, p in zip(worlds.tolist(), robots.tolist(), old_phase.tolist(), new_phase.tolist(), strict=True):
             if self.first[w, p] < 0:
@@ -91,6 +104,7 @@ class Metrics:
             self.entered[w, p, r] = True
             if self.switch_first[w, o, p] < 0:
                 self.switch_first[w, o, p] = step
+                self.switch_components[w, o, p] = radio_components(heard[w * self.n : (w + 1) * self.n])
             self.switch_last[w, o, p] = step
             self.switched[w, o, p, r] = True
 
@@ -103,7 +117,7 @@ class Metrics:
             SwitchStats(
                 self.phases[int(o[k])], self.phases[int(p[k])], int(self.switch_first[w, o[k], p[k]]),
                 int(self.switch_last[w, o[k], p[k]]), int(self.switched[w, o[k], p[k]].sum()),
-                int(np.count_nonzero(final_phase == o[k])),
+                int(np.count_nonzero(final_phase == o[k])), int(self.switch_components[w, o[k], p[k]]),
             )
             for k in order
         ]
@@ -117,3 +131,11 @@ class Metrics:
                 first if first >= 0 else None, last if last >= 0 else None, int(self.entered[w, p].sum())
             )
         return out
+
+
+def radio_components(heard: NDArray[np.bool_]) -> int:
+    """Parts of one world's radio network: robots joined when either heard the other (n × n)."""
+    if heard.shape[0] == 0:
+        return 0
+    count, _ = connected_components(csr_matrix(heard), directed=True, connection="weak")
+    return int(count)

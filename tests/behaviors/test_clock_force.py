@@ -43,10 +43,11 @@ def test_fresh_clock_pulls_north_in_the_robots_frame() -> None:
 
 
 def test_rotates_anticlockwise_with_period_t() -> None:
-    # T = 8 steps at hop count 0: a quarter turn every 2 steps, back to north after 8
+    # T = 8 + 4 = 12 steps at hop count 1: a quarter turn every 3 steps, back to north after 12
     h = puller(heading=0.7)
-    expected = {0: (0.0, 0.3), 2: (-0.3, 0.0), 4: (0.0, -0.3), 6: (0.3, 0.0), 8: (0.0, 0.3)}
-    for t in range(9):
+    h.set("nest_gradient", [1, 0])
+    expected = {0: (0.0, 0.3), 3: (-0.3, 0.0), 6: (0.0, -0.3), 9: (0.3, 0.0), 12: (0.0, 0.3)}
+    for t in range(13):
         h.tick()
         if t in expected:
             assert tuple(world_force(h)) == pytest.approx(expected[t], abs=1e-9), t
@@ -76,19 +77,30 @@ def test_longer_line_turns_slower() -> None:
 def test_changing_the_period_does_not_jump_the_hand() -> None:
     h = puller()
     angles = []
-    for hops in [0, 0, 3, 3, 1]:
+    for hops in [1, 1, 3, 3, 0, 1]:
         h.set("nest_gradient", [hops, 0])
         h.tick()
         angles.append(h.bb["clock_angle"][0])
     steps = np.diff([0.0, *angles])
-    assert steps == pytest.approx([2 * np.pi / T for T in (8, 8, 20, 20, 12)])
+    assert steps == pytest.approx([2 * np.pi / T if T else 0.0 for T in (12, 12, 20, 20, None, 12)])
+
+
+def test_the_hand_stands_still_while_the_puller_knows_no_way_to_the_nest() -> None:
+    h = puller(heading=0.0)  # nest gradient 0: lost
+    for _ in range(5):
+        h.tick()
+        assert h.bb["clock_angle"][0] == 0.0
+        assert (h.bb["force_x"][0], h.bb["force_y"][0]) == pytest.approx((0.0, 0.3), abs=1e-12)  # still pulls
+        h.set("force_x", [0.0, 0.0])
+        h.set("force_y", [0.0, 0.0])
 
 
 def test_clock_keeps_counting_past_a_full_turn() -> None:
     h = puller()
+    h.set("nest_gradient", [1, 0])
     for _ in range(17):
         h.tick()
-    assert h.bb["clock_angle"][0] == pytest.approx(17 * 2 * np.pi / 8)  # never wrapped
+    assert h.bb["clock_angle"][0] == pytest.approx(17 * 2 * np.pi / 12)  # never wrapped
 
 
 def test_adds_to_other_forces() -> None:

@@ -20,6 +20,15 @@ def test_hears_a_nonzero_gradient_value() -> None:
     assert h.tick().tolist() == [st.SUCCESS, st.FAILURE, st.SUCCESS]
 
 
+def test_at_most_counts_only_values_up_to_it() -> None:
+    h = NodeHarness("hears_signal", {"signal": "food_gradient", "at_most": 1}, robots=3, signals=SIGNALS)
+    h.place([(0, 0, 0), (0.5, 0, 0), (1.4, 0, 0)])  # robots 0 and 2 are out of each other's range
+    h.broadcast("food_gradient", [0, 2, 1])  # robot 2 is a source; robot 1 only knows of one
+    assert h.tick().tolist() == [st.FAILURE, st.SUCCESS, st.FAILURE]
+    h.broadcast("food_gradient", [1, 0, 0])
+    assert h.tick().tolist() == [st.FAILURE, st.SUCCESS, st.FAILURE]
+
+
 def test_own_value_does_not_count() -> None:
     h = NodeHarness("hears_signal", "food_gradient", robots=2, signals=SIGNALS)
     h.place([(0, 0, 0), (0.5, 0, 0)])

@@ -19,9 +19,11 @@ ADAPTIVE = REPO / "scenarios" / "adaptive.yaml"
 DISTANCE = "world.food.distance"
 
 
-def switch(source: str, target: str, first: int, spread: int, *, robots: int = 20, left: int = 0) -> dict[str, Any]:
+def switch(
+    source: str, target: str, first: int, spread: int, *, robots: int = 20, left: int = 0, parts: int = 1
+) -> dict[str, Any]:
     return {"from": source, "to": target, "first": first, "last": first + spread, "spread": spread,
-            "robots": robots, "left_behind": left}
+            "robots": robots, "left_behind": left, "components": parts}
 
 
 def run(seed: int, distance: float, switches: list[dict[str, Any]] | None, *, scenario: str = "adaptive") -> RunRow:
@@ -48,8 +50,8 @@ def run(seed: int, distance: float, switches: list[dict[str, Any]] | None, *, sc
     )
 
 
-def g2s(first: int, spread: int, *, left: int = 0) -> dict[str, Any]:
-    return switch("gradient", "sweeper", first, spread, left=left)
+def g2s(first: int, spread: int, *, left: int = 0, parts: int = 1) -> dict[str, Any]:
+    return switch("gradient", "sweeper", first, spread, left=left, parts=parts)
 
 
 KNOWN = [
@@ -58,12 +60,12 @@ KNOWN = [
     run(0, 1.0, [g2s(70, 0)]),
     run(1, 1.0, [g2s(80, 5)]),
     run(2, 1.0, [g2s(90, 20, left=2)]),
-    run(3, 1.0, [g2s(60, 21)]),
+    run(3, 1.0, [g2s(60, 21, parts=2)]),
     run(4, 1.0, [g2s(75, 100, left=7)]),
     run(5, 1.0, []),
     run(6, 1.0, None),
     # adaptive at 2 m: both switch to the sweeper (spreads 3 and 40), one then to random walk
-    run(0, 2.0, [g2s(50, 3)]),
+    run(0, 2.0, [g2s(50, 3, parts=3)]),
     run(1, 2.0, [g2s(55, 40, left=1), switch("sweeper", "random_walk", 300, 12)]),
     # a single-phase algorithm never switches
     run(0, 1.0, [], scenario="gradient"),
@@ -185,13 +187,14 @@ def test_synchrony_of_known_spreads() -> None:
         ("adaptive", "sweeper", "random_walk", None),
     ]  # gradient never switches: no entry
     keys = {"scenario", "from", "to", "food_distance", "recorded", "worlds", "median_spread", "p95_spread",
-            "within_20", "share_within_20", "left_behind_worlds"}
+            "within_20", "share_within_20", "left_behind_worlds", "split_worlds", "late_split_worlds"}
     assert all(set(e) == keys for e in doc["switches"])
 
     near = entry(doc, "adaptive", "gradient", "sweeper", 1.0)
     assert (near["recorded"], near["worlds"]) == (6, 5)  # the run without switches recorded is left out
     assert (near["median_spread"], near["p95_spread"]) == (20, 100)  # p95: ceil(0.95 · 5) = 5th of 5
     assert (near["within_20"], near["share_within_20"], near["left_behind_worlds"]) == (3, 0.6, 2)
+    assert (near["split_worlds"], near["late_split_worlds"]) == (1, 1)  # the 21-step world was split
 
     far = entry(doc, "adaptive", "gradient", "sweeper", 2.0)
     assert (far["recorded"], far["worlds"], far["median_spread"], far["p95_spread"]) == (2, 2, 21.5, 40)
@@ -200,10 +203,12 @@ def test_synchrony_of_known_spreads() -> None:
     every = entry(doc, "adaptive", "gradient", "sweeper", None)  # spreads 0 3 5 20 21 40 100
     assert (every["recorded"], every["worlds"], every["median_spread"], every["p95_spread"]) == (8, 7, 20, 100)
     assert (every["within_20"], every["share_within_20"], every["left_behind_worlds"]) == (4, 4 / 7, 3)
+    assert (every["split_worlds"], every["late_split_worlds"]) == (2, 1)  # the 3-step world was split too
 
     never = entry(doc, "adaptive", "sweeper", "random_walk", 1.0)
     assert never == {**never, "recorded": 6, "worlds": 0, "median_spread": None, "p95_spread": None,
-                     "within_20": 0, "share_within_20": None, "left_behind_worlds": 0}
+                     "within_20": 0, "share_within_20": None, "left_behind_worlds": 0, "split_worlds": 0,
+                     "late_split_worlds": 0}
     once = entry(doc, "adaptive", "sweeper", "random_walk", None)
     assert (once["worlds"], once["median_spread"], once["p95_spread"], once["share_within_20"]) == (1, 12, 12, 1.0)
 
@@ -218,10 +223,10 @@ def test_report_prints_one_synchrony_table_per_switching_algorithm(known_db: Pat
     assert "adaptive: switch synchrony" in text and "gradient: switch synchrony" not in text
     assert "gradient → sweeper" in text and "sweeper → random_walk" in text
     assert "95th pct spread" in text and "spread ≤ 20" in text
-    rows = [cells(line) for line in text.splitlines() if len(cells(line)) == 8]
-    assert rows[0] == ["gradient → sweeper", "1", "5", "6", "20", "100", "60%", "2"]
-    assert rows[2] == ["", "all", "7", "8", "20", "100", "57%", "3"]
-    assert rows[3] == ["sweeper → random_walk", "1", "0", "6", "—", "—", "—", "0"]
+    rows = [cells(line) for line in text.splitlines() if len(cells(line)) == 9]
+    assert rows[0] == ["gradient → sweeper", "1", "5", "6", "20", "100", "60%", "2", "1 (1)"]
+    assert rows[2] == ["", "all", "7", "8", "20", "100", "57%", "3", "2 (1)"]
+    assert rows[3] == ["sweeper → random_walk", "1", "0", "6", "—", "—", "—", "0", "0 (0)"]
     assert len(rows) == 6
     assert "switch synchrony: not recorded for 1 run (made before swarmbt recorded switches)" in text
 
@@ -229,11 +234,14 @@ def test_report_prints_one_synchrony_table_per_switching_algorithm(known_db: Pat
 # -- a real sweep ----------------------------------------------------------------------------------------
 
 
+SWEEP_DISTANCE, SWEEP_STEPS = 4.5, 700  # far food: the gradient phase ends within these steps
+
+
 def write_sweep(folder: Path, *, seeds: int) -> Path:
     path = folder / f"sync-{seeds}.yaml"
     path.write_text(
-        f"name: sync\nscenarios: [{json.dumps(str(ADAPTIVE))}]\nseeds: {seeds}\nsteps: 400\n"
-        f"grid:\n  {DISTANCE}: [1.0]\n"
+        f"name: sync\nscenarios: [{json.dumps(str(ADAPTIVE))}]\nseeds: {seeds}\nsteps: {SWEEP_STEPS}\n"
+        f"grid:\n  {DISTANCE}: [{SWEEP_DISTANCE}]\n"
     )
     return path
 
@@ -246,11 +254,11 @@ def test_a_real_sweep_reports_its_switches_and_an_old_database_resumes(tmp_path:
         rows = store.rows()
     assert all(r.switches is not None for r in rows)
     switched = [r for r in rows if r.switches]
-    assert switched, "no world switched within 400 steps"
+    assert switched, f"no world switched within {SWEEP_STEPS} steps"
     doc = json.loads(invoke("report", str(db), "--json").stdout)
     assert doc["switches_unrecorded"] == 0
     g = entry(doc, "adaptive", "gradient", "sweeper", None)
-    assert entry(doc, "adaptive", "gradient", "sweeper", 1.0) == {**g, "food_distance": 1.0}
+    assert entry(doc, "adaptive", "gradient", "sweeper", SWEEP_DISTANCE) == {**g, "food_distance": SWEEP_DISTANCE}
     taken = [s for r in switched for s in r.switches or () if (s["from"], s["to"]) == ("gradient", "sweeper")]
     spreads = sorted(s["spread"] for s in taken)
     assert (g["recorded"], g["worlds"], g["p95_spread"]) == (2, len(spreads), spreads[-1])

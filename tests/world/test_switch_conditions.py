@@ -17,6 +17,7 @@ import yaml
 
 from swarmbt.scenario.loader import load_scenario_text
 from swarmbt.sim import Simulation
+from swarmbt.world.metrics import radio_components
 
 ROBOTS, PULLERS = 6, 2
 MARKED = set(range(ROBOTS - PULLERS, ROBOTS))  # the pullers: the last robots
@@ -95,10 +96,20 @@ def test_switch_stats_count_the_robots_left_behind() -> None:
     _, sim = _switch_steps(_scenario({"signal": "mark", "above": 0}), steps=20)
     (switch,) = sim.metrics.switch_stats(0, sim.bb["phase"][:ROBOTS])
     assert switch.to_json() == {"from": "a", "to": "b", "first": 1, "last": 1, "spread": 0,
-                                "robots": PULLERS, "left_behind": ROBOTS - PULLERS}
+                                "robots": PULLERS, "left_behind": ROBOTS - PULLERS, "components": 1}
 
 
 def test_no_switch_no_switch_stats() -> None:
     _, sim = _switch_steps(_scenario({"in_phase_for": 1000}), steps=10)
     assert sim.metrics.switch_stats(0, sim.bb["phase"][:ROBOTS]) == []
     assert np.all(sim.bb["phase"][:ROBOTS] == 0)
+
+
+def test_radio_components_count_the_parts_of_the_network() -> None:
+    heard = np.zeros((5, 5), dtype=bool)
+    assert radio_components(heard) == 5
+    heard[0, 1] = heard[2, 1] = True  # one-way hearing joins too
+    heard[3, 4] = heard[4, 3] = True
+    assert radio_components(heard) == 2
+    assert radio_components(np.ones((4, 4), dtype=bool)) == 1
+    assert radio_components(np.zeros((0, 0), dtype=bool)) == 0
