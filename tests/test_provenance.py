@@ -26,6 +26,7 @@ from swarmbt.experiments.store import ResultsStore, RunRow
 from swarmbt.experiments.sweepfile import load_sweep
 from swarmbt.experiments.work import UnitTask, run_unit
 from swarmbt.provenance import describe, fingerprint, provenance
+from tests.experiments.rows import run_row
 
 ROOT = Path(__file__).resolve().parent.parent
 GRADIENT = ROOT / "scenarios" / "gradient.yaml"
@@ -59,27 +60,8 @@ def write_sweep(folder: Path, *, seeds: int = 2, name: str = "prov") -> Path:
     return path
 
 
-def run_row(seed: int, sweep: str = "mixed") -> RunRow:
-    return RunRow(
-        sweep=sweep,
-        scenario="gradient",
-        scenario_file="gradient.yaml",
-        scenario_hash="h" * 64,
-        grid={},
-        food_distance=1.0,
-        seed=seed,
-        steps=30,
-        found=False,
-        time_found=None,
-        returned=0,
-        return_rate=None,
-        found_in_phase=None,
-        phases={},
-        state_digest=f"{seed:064x}",
-        steps_run=30,
-        swarmbt_version="0.1.0",
-        created="2026-01-01T00:00:00+00:00",
-    )
+def mixed_row(seed: int, sweep: str = "mixed") -> RunRow:
+    return run_row(sweep=sweep, seed=seed, steps=30, steps_run=30)
 
 
 @pytest.fixture
@@ -217,11 +199,11 @@ def test_several_distinct_provenances_are_each_recorded_once_and_the_report_says
     here = provenance()
     other = {**here, "numpy": "1.26.4", "cpu_features": ["SSE", "SSE2"]}
     with ResultsStore.open(db, create=True) as store:
-        assert store.insert([run_row(0), run_row(1)], provenance=here) == 2
-        assert store.insert([run_row(2)], provenance=other) == 1
-        assert store.insert([run_row(3), run_row(2)], provenance=here) == 1
-        assert store.insert([run_row(3)], provenance=other) == 0  # added no run: not counted
-        assert store.insert([run_row(4, sweep="second")], provenance=here) == 1
+        assert store.insert([mixed_row(0), mixed_row(1)], provenance=here) == 2
+        assert store.insert([mixed_row(2)], provenance=other) == 1
+        assert store.insert([mixed_row(3), mixed_row(2)], provenance=here) == 1
+        assert store.insert([mixed_row(3)], provenance=other) == 0  # added no run: not counted
+        assert store.insert([mixed_row(4, sweep="second")], provenance=here) == 1
         stored = store.provenance()
     assert [(p["sweep"], p["numpy"], p["runs"]) for p in stored] == [
         ("mixed", here["numpy"], 3),
@@ -279,13 +261,13 @@ def test_a_database_without_the_provenance_table_opens_resumes_and_reports(tmp_p
 def test_an_old_database_written_through_the_library_gains_the_table_on_first_insert(tmp_path: Path) -> None:
     db = tmp_path / "old.sqlite"
     with ResultsStore.open(db, create=True) as store:
-        store.insert([run_row(0)])
+        store.insert([mixed_row(0)])
     conn = sqlite3.connect(db)
     conn.execute("DROP TABLE provenance")
     conn.commit()
     conn.close()
     with ResultsStore.open(db) as store:  # opened for reading: no table is added
-        assert store.insert([run_row(1)]) == 1
+        assert store.insert([mixed_row(1)]) == 1
         assert store.provenance() == []
-        assert store.insert([run_row(2)], provenance=provenance()) == 1
+        assert store.insert([mixed_row(2)], provenance=provenance()) == 1
         assert [(p["sweep"], p["runs"]) for p in store.provenance()] == [("mixed", 1)]

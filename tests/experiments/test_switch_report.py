@@ -14,6 +14,7 @@ from swarmbt.experiments.report import build_report, median, nearest_rank
 from swarmbt.experiments.store import COLUMNS, ResultsStore, RunRow
 
 from .conftest import REPO, invoke
+from .rows import run_row
 
 ADAPTIVE = REPO / "scenarios" / "adaptive.yaml"
 DISTANCE = "world.food.distance"
@@ -27,27 +28,9 @@ def switch(
 
 
 def run(seed: int, distance: float, switches: list[dict[str, Any]] | None, *, scenario: str = "adaptive") -> RunRow:
-    return RunRow(
-        sweep="sync",
-        scenario=scenario,
-        scenario_file=f"{scenario}.yaml",
-        scenario_hash=f"{scenario}-{distance}".ljust(64, "0"),
-        grid={DISTANCE: distance},
-        food_distance=distance,
-        seed=seed,
-        steps=400,
-        found=False,
-        time_found=None,
-        returned=0,
-        return_rate=None,
-        found_in_phase=None,
-        phases={},
-        state_digest=f"{seed:064x}",
-        steps_run=400,
-        swarmbt_version="0.1.0",
-        created="2026-01-01T00:00:00+00:00",
-        switches=switches,
-    )
+    return run_row(sweep="sync", scenario=scenario, scenario_file=f"{scenario}.yaml",
+                   scenario_hash=f"{scenario}-{distance}".ljust(64, "0"), grid={DISTANCE: distance},
+                   food_distance=distance, seed=seed, switches=switches)
 
 
 def g2s(first: int, spread: int, *, left: int = 0, parts: int = 1) -> dict[str, Any]:
