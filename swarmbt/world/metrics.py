@@ -8,8 +8,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components
 
 
 @dataclass
@@ -134,8 +132,15 @@ class Metrics:
 
 
 def radio_components(heard: NDArray[np.bool_]) -> int:
-    """Parts of one world's radio network: robots joined when either heard the other (n × n)."""
+    """Parts of one world's radio network: robots joined when either heard the other (n × n).
+
+    Called only when a colony switch first happens, so SciPy's graph module is imported then, not
+    with the simulation (it would add a third of a second to every command's start).
+    """
     if heard.shape[0] == 0:
         return 0
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
     count, _ = connected_components(csr_matrix(heard), directed=True, connection="weak")
     return int(count)
