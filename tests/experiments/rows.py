@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
-from swarmbt.experiments.store import RunRow
+from swarmbt.experiments.store import ResultsStore, RunRow
 
 DEFAULTS: dict[str, Any] = {
     "sweep": "known",
@@ -33,3 +35,10 @@ def run_row(**fields: Any) -> RunRow:
     values = {**DEFAULTS, **fields}
     values.setdefault("state_digest", f"{int(values['seed']):064x}")
     return RunRow(**values)
+
+
+def database_of(path: Path, rows: Sequence[RunRow]) -> Path:
+    """A new results database at ``path`` holding ``rows``."""
+    with ResultsStore.open(path, create=True) as store:
+        store.insert(rows)
+    return path

@@ -14,6 +14,7 @@ from swarmbt.experiments.reproduce import HOFF2010, compare, region_of
 from swarmbt.experiments.store import ResultsStore, RunRow
 
 from .conftest import invoke
+from .rows import database_of
 
 DISTANCE = "world.food.distance"
 
@@ -67,10 +68,7 @@ KNOWN = [
 
 @pytest.fixture
 def known_db(tmp_path: Path) -> Path:
-    db = tmp_path / "known.sqlite"
-    with ResultsStore.open(db, create=True) as store:
-        store.insert(KNOWN)
-    return db
+    return database_of(tmp_path / "known.sqlite", KNOWN)
 
 
 def test_report_json_gives_the_hand_computed_numbers(known_db: Path) -> None:

@@ -14,7 +14,7 @@ from swarmbt.experiments.report import build_report, median, nearest_rank
 from swarmbt.experiments.store import COLUMNS, ResultsStore, RunRow
 
 from .conftest import REPO, invoke
-from .rows import run_row
+from .rows import database_of, run_row
 
 ADAPTIVE = REPO / "scenarios" / "adaptive.yaml"
 DISTANCE = "world.food.distance"
@@ -67,10 +67,7 @@ def entry(doc: dict[str, Any], scenario: str, source: str, target: str, distance
 
 @pytest.fixture
 def known_db(tmp_path: Path) -> Path:
-    db = tmp_path / "known.sqlite"
-    with ResultsStore.open(db, create=True) as store:
-        store.insert(KNOWN)
-    return db
+    return database_of(tmp_path / "known.sqlite", KNOWN)
 
 
 def cells(line: str) -> list[str]:
