@@ -205,16 +205,15 @@ class MoveAlongForce(Node):
     nest, as at the start of a run, spreads out under the forces like everyone else until only the
     anchors remain, instead of freezing and walling the pullers in.
 
-    With ``nest_by_id`` as well, a small group at the nest -- one more than ``nest_crowd`` allows --
-    keeps its ``nest_crowd + 1`` lowest identities (a message carries its sender's identity, as the
-    paper's walkers send theirs): a robot hearing ``nest_crowd + 1`` others there holds when at most
-    ``nest_crowd`` of them have a lower identity than its own. Counted without identities, three
-    robots at the nest each hear two others and all leave in the same step, and the line loses its
-    anchor: a beacon field that has three at the nest when the colony switches to the sweeper then
-    drifts off the nest, pullers first, until it lies against the wall and never turns. A larger
-    crowd (the start cluster) still spreads with nobody holding: anchors held from the first step
-    inside the cluster pin the line while it unravels (it reached 2.3 m after 1000 steps instead of
-    3.2 m).
+    With ``nest_leave_chance`` below 1, a group at the nest one larger than ``nest_crowd`` allows
+    leaves one robot at a time: each of its robots moves on with that chance a step and holds
+    otherwise. Counted alone, three robots at the nest each hear two others and all leave in the
+    same step, and the line loses its anchor (a beacon field with three beacons on the nest when the
+    colony switches to the sweeper then drifts off the nest, pullers first, until it lies against
+    the wall and never turns). With the coin flip -- the paper's own device against beacons that
+    would all leave at once -- the first robot to step off the nest leaves the other two hearing one
+    each, and they hold. A larger crowd (the start cluster) spreads as before, every robot moving:
+    holding anyone there pins the line while it unravels.
     """
 
     name = "move_along_force"
@@ -233,9 +232,11 @@ class MoveAlongForce(Node):
         nest_crowd: int = Field(
             default=1, ge=0, description="with nest_signal: most other robots at the nest heard while holding"
         )
-        nest_by_id: bool = Field(
-            default=False,
-            description="with nest_signal: of nest_crowd + 2 robots at the nest the lowest identities hold",
+        nest_leave_chance: float = Field(
+            default=1.0,
+            gt=0.0,
+            le=1.0,
+            description="with nest_signal: chance a step that a robot of a crowd of nest_crowd + 2 moves on",
         )
 
     params: Params
@@ -260,12 +261,11 @@ class MoveAlongForce(Node):
                     heard = ctx.heard(idx[h])
                     at_nest = heard.values(p.nest_signal) == 1
                     crowd = heard.count(at_nest)
-                    if p.nest_by_id:
-                        own = ctx.local[idx[h]]
-                        lower = heard.count(at_nest & (heard.sender_id < own.take(heard.receiver)))
-                        hold[h] = (crowd <= p.nest_crowd + 1) & (lower <= p.nest_crowd)
-                    else:
-                        hold[h] = crowd <= p.nest_crowd
+                    hold[h] = crowd <= p.nest_crowd
+                    if p.nest_leave_chance < 1.0:
+                        small = crowd == p.nest_crowd + 1
+                        stay = ctx.uniform(self.stream, idx[h]) >= np.float64(p.nest_leave_chance)
+                        hold[h] |= small & stay
             still = hold if still is None else still | hold
         if still is None:
             ctx.set_motion(idx, gain * fx, gain * fy)

@@ -45,6 +45,7 @@ from swarmbt.errors import KeyPath, ScenarioError, SwarmBTError, did_you_mean
 from swarmbt.scenario.model import SwarmSpec
 from swarmbt.world.geometry import pairwise
 from swarmbt.world.layout import pullers_of
+from swarmbt.world.signals import signal_keys
 
 __all__ = [
     "MOTION_KEYS",
@@ -118,23 +119,6 @@ def make_node(
     instance = cls(node_params(cls, params, world=world), stream=stream, path=path)
     instance.setup(world)
     return instance
-
-
-def signal_keys(signals: Mapping[str, str]) -> dict[str, KeySpec]:
-    """The blackboard keys the world keeps for each signal (value and counters, or the flood bit)."""
-    out: dict[str, KeySpec] = {}
-    for name, kind in signals.items():
-        if kind == "gradient":
-            out[name] = KeySpec(np.int32, 0, f"hop count of gradient '{name}' (0 = unknown)", True)
-            out[f"{name}.zero_for"] = KeySpec(np.int32, 0, f"consecutive steps '{name}' has been 0")
-            out[f"{name}.nonzero_for"] = KeySpec(np.int32, 0, f"consecutive steps '{name}' has been non-zero")
-        elif kind == "flood":
-            out[name] = KeySpec(np.bool_, False, f"flood '{name}' received or raised", True)
-        else:
-            raise ScenarioError(
-                f"signal '{name}' has unknown kind '{kind}' (gradient or flood)", ("signals", name)
-            )
-    return out
 
 
 def builtin_keys() -> dict[str, KeySpec]:

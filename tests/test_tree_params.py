@@ -71,7 +71,7 @@ def test_library_trees_declare_the_paper_constants_with_their_shipped_values() -
     sweep = describe_tree("sweep")["params"]
     assert {k: v["default"] for k, v in sweep.items()} == {
         "spring_a": 2.5, "spring_b": 0.25, "clock_c": 0.125, "clock_period_base": 1000.0,
-        "clock_period_per_hop": 1000.0, "move_gain": 0.5, "nest_crowd": 1,
+        "clock_period_per_hop": 1000.0, "move_gain": 0.5, "nest_crowd": 1, "nest_leave_chance": 0.5,
     }
     assert {k: v["default"] for k, v in describe_tree("beacon")["params"].items()} == {
         "beacon_crowd": 5, "beacon_leave_chance": 0.2,

@@ -40,12 +40,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows, write_rows
 from swarmbt.bt.node import Node, WorldInfo
 from swarmbt.bt.runner import NodeStatusError, instantiate_leaves, merge_blackboard_keys
 from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, children_of, iter_nodes
 
-INVALID, SUCCESS, FAILURE, RUNNING = 0, 1, 2, 3
+# the status codes as plain ints, for the lookup tables and bytes.translate below
+INVALID, SUCCESS, FAILURE, RUNNING = (int(c) for c in (status.INVALID, status.SUCCESS, status.FAILURE, status.RUNNING))
 _VALID = bytes([SUCCESS, FAILURE, RUNNING])  # bytes.translate(None, _VALID) leaves the bad codes
 _I8 = np.dtype(np.int8)
 _SLICE_ROWS = 256  # from this many rows, telling "all rows" apart pays for its check (measured)

@@ -2,7 +2,8 @@
 # F = a*r/r_c - b*r_hat to the robots it hears; the pullers (the robots with a compass) also feel
 # the clock force that drags the line round the nest like the hand of a clock, with period
 # T = period_base + period_per_hop * (the puller's nest hop count). Robots touching the nest hold
-# while they hear at most one other robot at the nest, anchoring the line's root.
+# while they hear at most one other robot at the nest, anchoring the line's root; of three at the
+# nest each moves on with a coin flip a step, so they leave one at a time and two stay.
 #
 # The spring is summed over relative-neighbourhood links (a neighbour counts unless some heard
 # robot is nearer both to the robot and to it), pullers ignore each other and never block a link:
@@ -41,6 +42,10 @@ params:
     type: int
     default: 1
     description: most other robots at the nest a robot touching the nest hears and still holds
+  nest_leave_chance:
+    type: float
+    default: 0.5
+    description: chance a step that each robot of a group one larger than nest_crowd at the nest moves on
 root:
   sequence:
     - set_role: beacon
@@ -50,4 +55,5 @@ root:
           - is_puller
           - clock_force: {c: $clock_c, period_base: $clock_period_base, period_per_hop: $clock_period_per_hop,
                           signal: nest_gradient}
-    - move_along_force: {gain: $move_gain, nest_signal: nest_gradient, nest_crowd: $nest_crowd}
+    - move_along_force: {gain: $move_gain, nest_signal: nest_gradient, nest_crowd: $nest_crowd,
+                         nest_leave_chance: $nest_leave_chance}

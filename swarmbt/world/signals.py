@@ -25,6 +25,7 @@ compute the same integers (a minimum and an "any" are exact whichever way they a
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -106,15 +107,8 @@ class SignalLayer:
         return {g.name: "gradient" for g in self.gradients} | {f.name: "flood" for f in self.floods}
 
     def keys(self) -> dict[str, KeySpec]:
-        """Blackboard keys of every signal (value and zero/non-zero counters)."""
-        out: dict[str, KeySpec] = {}
-        for g in self.gradients:
-            out[g.name] = KeySpec(np.int32, 0, f"hop count of gradient '{g.name}' (0 = unknown)", True)
-            out[f"{g.name}.zero_for"] = KeySpec(np.int32, 0, f"consecutive steps '{g.name}' has been 0")
-            out[f"{g.name}.nonzero_for"] = KeySpec(np.int32, 0, f"consecutive steps '{g.name}' has been non-zero")
-        for f in self.floods:
-            out[f.name] = KeySpec(np.bool_, False, f"flood '{f.name}' received or raised", True)
-        return out
+        """Blackboard keys of every signal (value and zero/non-zero counters, or the flood bit)."""
+        return signal_keys(self.kinds())
 
     def relays(self, role: NDArray[np.int8], signal: Gradient | Flood) -> NDArray[np.bool_]:
         """(rows,) the robots that relay ``signal`` given their roles."""
@@ -225,4 +219,23 @@ class SignalLayer:
             messages[f.name] = (relay & bb[f.name]).reshape(worlds, n)
 
 
+def signal_keys(kinds: Mapping[str, str]) -> dict[str, KeySpec]:
+    """The blackboard keys the world keeps for each signal, from its name and kind.
 
+    A gradient keeps its hop count and two counters (steps in a row at 0 and not at 0, which the
+    ``zero_for``/``nonzero_for`` switch conditions read); a flood keeps one bit. The simulation and
+    the node test harness both declare their signal keys here, so the two cannot drift apart.
+    """
+    out: dict[str, KeySpec] = {}
+    for name, kind in kinds.items():
+        if kind == "gradient":
+            out[name] = KeySpec(np.int32, 0, f"hop count of gradient '{name}' (0 = unknown)", True)
+            out[f"{name}.zero_for"] = KeySpec(np.int32, 0, f"consecutive steps '{name}' has been 0")
+            out[f"{name}.nonzero_for"] = KeySpec(np.int32, 0, f"consecutive steps '{name}' has been non-zero")
+        elif kind == "flood":
+            out[name] = KeySpec(np.bool_, False, f"flood '{name}' received or raised", True)
+        else:
+            raise ScenarioError(
+                f"signal '{name}' has unknown kind '{kind}' (gradient or flood)", ("signals", name)
+            )
+    return out

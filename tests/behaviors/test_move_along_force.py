@@ -51,34 +51,46 @@ def test_a_crowd_at_the_nest_moves_until_only_the_anchors_hold() -> None:
     assert h.bb["cmd_x"].tolist() == pytest.approx([0.0, 0.0, 0.05, 0.05, 0.05])
 
 
-def test_by_id_the_lowest_robots_at_the_nest_hold_and_the_rest_leave() -> None:
+def _three_at_the_nest(params: dict[str, object], worlds: int) -> NodeHarness:
     signals = {"nest_gradient": "gradient"}
-    params = {"nest_signal": "nest_gradient", "nest_by_id": True}
-    h = NodeHarness("move_along_force", params, robots=5, worlds=2, signals=signals)
-    for w in range(2):
+    h = NodeHarness("move_along_force", params, robots=5, worlds=worlds, signals=signals)
+    for w in range(worlds):
         h.place([(0.0, 0.0), (0.08, 0.0), (-0.08, 0.0), (0.0, 0.08), (0.6, 0.0)], world=w)
-    # world 0: robots 1, 2 and 3 at the nest (robot 0 stands off it); world 1: only robot 3
-    h.sense(at_nest=[False, True, True, True, False, False, False, False, True, False])
-    h.broadcast("nest_gradient", [2, 1, 1, 1, 2, 2, 2, 2, 1, 2])
+    # robots 1, 2 and 3 touch the nest (robot 0 stands off it): each hears two others there
+    h.sense(at_nest=[False, True, True, True, False] * worlds)
+    h.broadcast("nest_gradient", [2, 1, 1, 1, 2] * worlds)
+    h.set("force_x", 1.0)
+    return h
+
+
+def test_a_group_one_too_large_leaves_the_nest_by_coin_flips() -> None:
+    worlds = 200
+    h = _three_at_the_nest({"nest_signal": "nest_gradient", "nest_leave_chance": 0.5}, worlds)
+    h.tick()
+    moving = (h.bb["cmd_x"].reshape(worlds, 5) > 0)
+    assert moving[:, [0, 4]].all()  # robots off the nest are never held
+    share = moving[:, 1:4].mean()
+    assert 0.4 < share < 0.6  # each of the three moves on with chance 0.5, on its own coin
+    everyone_left = moving[:, 1:4].all(axis=1).mean()
+    assert everyone_left < 0.25  # about 1 in 8, against every world without the coin
+    assert_rows_independent(h)
+    plain = _three_at_the_nest({"nest_signal": "nest_gradient"}, 2)
+    plain.tick()
+    assert plain.bb["cmd_x"].tolist() == pytest.approx([0.05] * 10)  # without it all three leave at once
+
+
+def test_the_coin_flips_differ_from_step_to_step() -> None:
+    h = _three_at_the_nest({"nest_signal": "nest_gradient", "nest_leave_chance": 0.5}, 8)
+    h.tick()
+    first = h.bb["cmd_x"].copy()
     h.set("force_x", 1.0)
     h.tick()
-    # of the three, robots 1 and 2 hear at most one lower robot at the nest and hold; robot 3 hears
-    # two and leaves; counted without identities all three would hear two others and leave
-    assert h.bb["cmd_x"][:5].tolist() == pytest.approx([0.05, 0.0, 0.0, 0.05, 0.05])
-    assert h.bb["cmd_x"][5:].tolist() == pytest.approx([0.05, 0.05, 0.05, 0.0, 0.05])  # alone: it holds
-    plain = NodeHarness("move_along_force", {"nest_signal": "nest_gradient"}, robots=5, signals=signals)
-    plain.place([(0.0, 0.0), (0.08, 0.0), (-0.08, 0.0), (0.0, 0.08), (0.6, 0.0)])
-    plain.sense(at_nest=[False, True, True, True, False])
-    plain.broadcast("nest_gradient", [2, 1, 1, 1, 2])
-    plain.set("force_x", 1.0)
-    plain.tick()
-    assert plain.bb["cmd_x"].tolist() == pytest.approx([0.05] * 5)
-    assert_rows_independent(h)
+    assert not np.array_equal(first, h.bb["cmd_x"])
 
 
-def test_by_id_a_larger_crowd_still_spreads_with_nobody_holding() -> None:
+def test_a_larger_crowd_spreads_whatever_the_leave_chance() -> None:
     signals = {"nest_gradient": "gradient"}
-    params = {"nest_signal": "nest_gradient", "nest_by_id": True}
+    params = {"nest_signal": "nest_gradient", "nest_leave_chance": 0.1}
     h = NodeHarness("move_along_force", params, robots=4, signals=signals)
     h.place([(0.0, 0.0), (0.08, 0.0), (-0.08, 0.0), (0.0, 0.08)])
     h.sense(at_nest=True)
