@@ -3,6 +3,7 @@
     python scripts/fidelity_checks.py nest     # gradient, food 4.5 m: worlds with no nest gradient
     python scripts/fidelity_checks.py turns    # adaptive, food 4.5 m: how far the line really turned
                                                # when the colony gave the sweeper up
+    python scripts/fidelity_checks.py reach --seeds 20   # sweeper, food 4.5 m: the line's shape
 
 ``nest``: the gradient algorithm with the food out of reach, seeds 0–39; at steps 100, 200 and 300,
 how many worlds have no robot holding a nest hop count (nothing could bring food home there).
@@ -13,7 +14,12 @@ round the nest by then (from the pullers' positions, which no robot knows), agai
 pullers measured (``line_angle``) and what their clocks said (``clock_angle``). The paper's
 "swept the world twice" holds when the real turn is at least two.
 
-Both print a plain table; ``--seeds N`` changes the number of worlds.
+``reach``: the sweeper alone with the food out of reach, for 12 000 steps; at steps 1000, 2000,
+4000, 8000 and 12 000, the line's reach (the farthest robot from the nest), the worlds in which every
+robot hears a neighbour, the pullers' nest hop counts, and the largest distance of a robot from the
+nest–puller axis (the table of docs/calibration-sweeper.md, "How far the line reaches").
+
+Each prints a plain table; ``--seeds N`` changes the number of worlds.
 """
 
 from __future__ import annotations
@@ -39,7 +45,7 @@ def nest(seeds: int) -> None:
         sim.step()
         if t in checks:
             held = sim.bb["nest_gradient"].reshape(sim.worlds, sim.n) > 0
-            empty = [int(s) for s, ok in zip(sim.seeds, held.any(axis=1), strict=True) if not ok]
+            empty = [int(s) for s, ok in zip(sim.seeds, np.asarray(held.any(axis=1)).tolist(), strict=True) if not ok]
             print(f"step {t}: {len(empty)} of {sim.worlds} worlds without a nest gradient {empty or ''}")
 
 
@@ -92,12 +98,38 @@ def turns(seeds: int) -> None:
     print(f"{w - len(steps)} of {w} worlds never gave up (found food in the sweep, or the cap)")
 
 
+def reach(seeds: int) -> None:
+    """The sweeper line's reach, connectedness, puller hop counts and straightness over 12 000 steps."""
+    loaded = load_scenario(ROOT / "scenarios/sweeper.yaml", ["world.food.distance=4.5"])
+    sim = Simulation(loaded.model, loaded.trees, list(range(seeds)), steps=12000)
+    n, w = sim.n, sim.worlds
+    rc = loaded.model.swarm.comm_range
+    pullers = np.arange(n - loaded.model.swarm.pullers, n)
+    print("| step | reach, median (min–max) | every robot hears a neighbour | pullers' nest hop count | "
+          "largest offset from the nest–puller axis (median) |")
+    for t in range(1, 12001):
+        sim.step()
+        if t not in (1000, 2000, 4000, 8000, 12000):
+            continue
+        pos = sim.pos
+        far = np.hypot(pos[..., 0], pos[..., 1]).max(axis=1)
+        gap = np.hypot(pos[:, :, None, 0] - pos[:, None, :, 0], pos[:, :, None, 1] - pos[:, None, :, 1])
+        gap[:, np.arange(n), np.arange(n)] = np.inf
+        hearing = int((gap.min(axis=2) <= rc).all(axis=1).sum())
+        hops = sim.bb["nest_gradient"].reshape(w, n)[:, pullers]
+        tip = pos[:, pullers].mean(axis=1)
+        axis = tip / np.linalg.norm(tip, axis=1, keepdims=True)
+        offset = np.abs(pos[..., 0] * axis[:, None, 1] - pos[..., 1] * axis[:, None, 0]).max(axis=1)
+        print(f"| {t} | {np.median(far):.2f} m ({far.min():.2f}–{far.max():.2f}) | {hearing} of {w} | "
+              f"{hops.min()}–{hops.max()} | {np.median(offset):.2f} m |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("check", choices=["nest", "turns"])
+    parser.add_argument("check", choices=["nest", "turns", "reach"])
     parser.add_argument("--seeds", type=int, default=40)
     args = parser.parse_args()
-    {"nest": nest, "turns": turns}[args.check](args.seeds)
+    {"nest": nest, "turns": turns, "reach": reach}[args.check](args.seeds)
 
 
 if __name__ == "__main__":
