@@ -52,7 +52,7 @@ from pathlib import Path
 from typing import Any
 
 from .regions import Boundary, area_weights, boundary
-from .store import PROVENANCE_EXTRA, ResultsStore, RunRow
+from .store import DISTANCE_KEY, PROVENANCE_EXTRA, ResultsStore, RunRow
 
 __all__ = [
     "DISTANCE_KEY",
@@ -76,7 +76,6 @@ NEAR_LIMIT = 3.0
 """Food distances up to this (metres) make up regions r1–r3."""
 SUCCESS_THRESHOLD = 0.5
 """A scenario "works" at a distance when at least this fraction of its runs find the food."""
-DISTANCE_KEY = "world.food.distance"
 SYNC_STEPS = 20
 """A switch is "synchronous" in a world when its spread (last robot − first robot) is at most this."""
 LOOSE_SYNC_STEPS = 30

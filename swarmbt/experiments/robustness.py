@@ -22,10 +22,9 @@ from typing import Any
 from swarmbt.scenario.model import ROBOT_FAULTS
 
 from .report import mean_sd, median
-from .store import RunRow
+from .store import ROBOTS_KEY, RunRow
 
 FAULTS_KEY = "faults"
-ROBOTS_KEY = "swarm.robots"
 BASELINE = "none"
 STUDY_MODES = (*ROBOT_FAULTS, "message_loss")
 """The modes the study varies by a fraction, in the order of the figure's panels."""

@@ -70,7 +70,9 @@ from swarmbt.provenance import fingerprint
 from swarmbt.results import RunResult
 
 __all__ = [
+    "DISTANCE_KEY",
     "PROVENANCE_EXTRA",
+    "ROBOTS_KEY",
     "SCHEMA_VERSION",
     "ResultsStore",
     "RunRow",
@@ -82,6 +84,11 @@ __all__ = [
 ]
 
 SCHEMA_VERSION = 1
+
+DISTANCE_KEY = "world.food.distance"
+"""The grid key of the food's distance (a row's ``food_distance`` is its value, varied or not)."""
+ROBOTS_KEY = "swarm.robots"
+"""The grid key of the swarm size (a row's ``grid`` holds it only when its sweep set it)."""
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (
