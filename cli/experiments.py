@@ -105,8 +105,8 @@ PlotsOpt = Annotated[
     Path | None,
     typer.Option(
         "--plots",
-        help="Write Fig. 5's plots (success_rate.png, time_found.png, return_rate.png) into DIR "
-        "(needs the plot extra).",
+        help="Write Fig. 5's plots (success_rate.png, time_found.png, return_rate.png) into DIR, and the "
+        "robustness and scaling studies' figures when the runs hold them (needs the plot extra).",
         metavar="DIR",
         show_default=False,
     ),
@@ -410,8 +410,10 @@ def report(
     Per algorithm (scenario): success rate and time food found (mean ± sd) for the food in r1–r3
     (distance ≤ --near) and anywhere; then, per food distance, success rate, time found and return
     rate; then, per algorithm that switches, how synchronously each colony switch spread through
-    the swarm. --plots DIR writes the three figures of Fig. 5 as PNG files; --json prints the numbers as
-    one JSON document instead of tables. --series (with --plots DIR) also plots the time series a
+    the swarm; and when the runs vary swarm.robots, each algorithm's region boundary (where success
+    falls below 50 %, with its 95 % interval) at each swarm size. --plots DIR writes the three figures
+    of Fig. 5 as PNG files (and region_boundaries.png for the swarm sizes); --json prints the numbers
+    as one JSON document instead of tables. --series (with --plots DIR) also plots the time series a
     sweep stored (series: {every: K}), one figure per --series-column.
 
     Example: `swarmbt report results/hoff2010.sqlite --plots docs/img/hoff2010`
@@ -509,6 +511,8 @@ def print_report(result: Report) -> None:
     print_switches(result)
     if result.robustness:
         console.print(robustness_table(result))
+    if result.scaling:
+        console.print(scaling_table(result))
     for line in provenance_lines(result):
         console.print(line, soft_wrap=True)
 
@@ -623,6 +627,42 @@ def robustness_table(result: Report) -> Table:
         )
         last = here
     return table
+
+
+def scaling_table(result: Report) -> Table:
+    """The scaling study: each algorithm's region boundary at each swarm size."""
+    table = Table(
+        title="scaling: region boundary against swarm size",
+        caption=f"boundary: the food distance at which success falls below {100 * result.threshold:g} %, "
+        "interpolated between grid distances; interval: 95 % bootstrap; distances: the size's grid",
+    )
+    for header, justify in (
+        ("algorithm", "left"), ("robots", "right"), ("boundary", "right"), ("95 % interval", "right"),
+        ("distances", "right"),
+    ):
+        table.add_column(header, justify=justify)  # type: ignore[arg-type]
+    last: str | None = None
+    for p in result.scaling:
+        if last is not None and p.scenario != last:
+            table.add_section()
+        b = p.boundary
+        table.add_row(
+            p.scenario if p.scenario != last else "",
+            f"{p.robots:,}",
+            _boundary_end(b.estimate),
+            _boundary_end(b.low) if b.low == b.high else f"{_boundary_end(b.low)} to {_boundary_end(b.high)}",
+            f"{len(p.distances)}: {p.distances[0]:g}–{p.distances[-1]:g} m",
+        )
+        last = p.scenario
+    return table
+
+
+def _boundary_end(x: float) -> str:
+    if x == float("inf"):
+        return "beyond the grid"
+    if x == float("-inf"):
+        return "before the grid"
+    return f"{x:.2f} m"
 
 
 def print_switches(result: Report) -> None:
@@ -831,16 +871,9 @@ def boundaries_text(c: Comparison) -> Text:
 def boundary_phrase(bound: Boundary) -> str:
     """``at 2.31 m (95 % interval 2.10–2.52 m)``, with the open ends in words."""
 
-    def end(x: float) -> str:
-        if x == float("inf"):
-            return "beyond the grid"
-        if x == float("-inf"):
-            return "before the grid"
-        return f"{x:.2f} m"
-
-    where = end(bound.estimate)
+    where = _boundary_end(bound.estimate)
     where = where if where.endswith("grid") else f"at {where}"
-    return f"{where} (95 % interval {end(bound.low)} to {end(bound.high)})"
+    return f"{where} (95 % interval {_boundary_end(bound.low)} to {_boundary_end(bound.high)})"
 
 
 def adaptive_table(c: Comparison) -> Table:

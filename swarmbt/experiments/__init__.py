@@ -11,6 +11,8 @@ The pieces, each in its own module:
 * :mod:`~swarmbt.experiments.runner` -- :func:`run_sweep`, the resumable loop;
 * :mod:`~swarmbt.experiments.report` and :mod:`~swarmbt.experiments.figures` -- the table and Fig. 5;
 * :mod:`~swarmbt.experiments.seriesplot` -- the stored time series over seeds, against the step;
+* :mod:`~swarmbt.experiments.scaling` and :mod:`~swarmbt.experiments.scaling_figures` -- the region
+  boundary of each algorithm at each swarm size, and its figure;
 * :mod:`~swarmbt.experiments.reproduce` -- the paper's evaluation and its published numbers.
 
 Typical use::

@@ -5,7 +5,8 @@ Three plots against food distance, one line per algorithm with ±1 sd error bars
 that found the food have no time or return rate and are left out of (b) and (c).
 
 A results database of the robustness study also gets that study's figures
-(:mod:`swarmbt.experiments.robustness_figures`).
+(:mod:`swarmbt.experiments.robustness_figures`), and one whose runs vary the swarm size the scaling
+study's ``region_boundaries.png`` (:mod:`swarmbt.experiments.scaling_figures`).
 
 Drawn with matplotlib's object API on an Agg canvas (no pyplot, so no global backend or figure
 state is touched in the caller's process). matplotlib is the optional ``plot`` extra.
@@ -19,6 +20,7 @@ from typing import Any
 from swarmbt.errors import MissingExtraError, ResultsError
 
 from .report import Report, Stats
+from .scaling_figures import write_scaling_figure
 
 __all__ = ["FIGURES", "write_figures"]
 
@@ -117,6 +119,7 @@ def write_figures(report: Report, out_dir: str | Path, *, dpi: int = 120) -> lis
         from .robustness_figures import write_robustness_figures
 
         written.extend(write_robustness_figures(report.robustness, folder, Figure, Canvas, dpi=dpi))
+    written.extend(write_scaling_figure(report.scaling, folder, Figure, Canvas, level=report.threshold, dpi=dpi))
     return written
 
 

@@ -36,6 +36,9 @@ increasing order, the ``ceil(0.95 n)``-th. Runs recorded before swarmbt stored s
 (``switches`` NULL) are left out of these numbers and counted as not recorded: they are not runs
 without a switch.
 
+When the runs vary the swarm size (the grid's ``swarm.robots``), the report also gives each
+algorithm's boundary at each size, for the scaling study (:mod:`.scaling`).
+
 A report read from a database also carries the database's provenance entries for its sweeps (what
 computed the runs: :meth:`~swarmbt.experiments.store.ResultsStore.provenance`);
 :func:`distinct_provenance` merges the entries of equal provenance, and more than one distinct
@@ -52,6 +55,7 @@ from pathlib import Path
 from typing import Any
 
 from .regions import Boundary, area_weights, boundary
+from .scaling import ScalingPoint, scaling
 from .store import DISTANCE_KEY, PROVENANCE_EXTRA, ResultsStore, RunRow
 
 __all__ = [
@@ -396,6 +400,8 @@ class Report:
     """Runs whose switches were not recorded (made before swarmbt recorded them)."""
     robustness: tuple[Any, ...] = ()
     """The robustness study's points (:func:`swarmbt.experiments.robustness.robustness`), if any."""
+    scaling: tuple[ScalingPoint, ...] = ()
+    """The scaling study's boundaries per algorithm and swarm size (:func:`.scaling.scaling`), if any."""
 
     def get(self, label: str) -> Series | None:
         for s in self.series:
@@ -424,6 +430,7 @@ class Report:
             "switches": [s.to_json() for s in self.switches],
             "switches_unrecorded": self.switches_unrecorded,
             "robustness": [p.to_json() for p in self.robustness],
+            "scaling": [p.to_json() for p in self.scaling],
         }
 
     @property
@@ -539,6 +546,7 @@ def build_report(
         switches=switch_synchrony(all_rows),
         switches_unrecorded=sum(1 for r in all_rows if r.switches is None),
         robustness=robustness(all_rows),
+        scaling=scaling(all_rows, level=threshold),
     )
 
 
