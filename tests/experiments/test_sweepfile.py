@@ -152,8 +152,8 @@ def test_reproduce_unknown_experiment_exits_2_with_a_suggestion() -> None:
     assert "did you mean 'hoff2010'" in result.stderr
 
 
-# the robustness study expands to 279 cells: seconds to build and check them all
-HEAVY_SWEEPS = {"robustness-sweep"}
+# the robustness and scaling studies expand to 279 and 195 cells: seconds to build and check them all
+HEAVY_SWEEPS = {"robustness-sweep", "scaling-sweep"}
 
 
 @pytest.mark.parametrize(

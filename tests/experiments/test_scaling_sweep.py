@@ -1,0 +1,70 @@
+"""``scenarios/scaling-sweep.yaml``: six swarm sizes × the paper's three algorithms, each size with
+its food distances, arena, step cap and hop limits as the file's header says, and every cell loads."""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+
+import pytest
+
+from swarmbt.experiments.sweepfile import SweepFile, load_sweep
+from swarmbt.scenario.yamlsafe import load_yaml_file
+from tests.shipped import SCENARIOS
+
+SCALING = SCENARIOS / "scaling-sweep.yaml"
+SIZES = [20, 50, 100, 200, 500, 1000]
+FOOD_RADIUS = 0.1
+PAPER_MAX_HOPS = 40
+
+
+def turn(robots: int) -> float:
+    """Steps a turn of the line takes with its pullers about robots/4 hops from the nest."""
+    return 1000 + 1000 * robots / 4
+
+
+def spec() -> SweepFile:
+    data, _ = load_yaml_file(SCALING)
+    return SweepFile.model_validate(data)
+
+
+def test_six_sizes_each_with_its_own_grid_for_the_three_algorithms() -> None:
+    s = spec()
+    assert s.scenarios == ["gradient.yaml", "sweeper.yaml", "adaptive.yaml"]
+    assert s.seeds == 20 and s.steps is None and s.grids is not None
+    assert [g["swarm.robots"] for g in s.grids] == [[n] for n in SIZES]
+    for n, grid in zip(SIZES, s.grids, strict=True):
+        distances = grid["world.food.distance"]
+        assert distances == sorted(distances) and len(distances) >= 10
+        # the gradient's √N reach and the sweeper's line are both bracketed
+        g, line = 1.24 * math.sqrt(n / 20), 0.17 * n
+        assert distances[0] <= 0.65 * g and any(0.75 * g <= d <= 1.25 * g for d in distances)
+        assert sum(0.55 * line <= d <= line for d in distances) >= 3 and distances[-1] >= 1.1 * line
+        # every food disc inside the arena, the arena 1.47 × the line as in the paper's world
+        (arena,) = grid["world.arena_radius"]
+        assert arena == n / 4 and distances[-1] + FOOD_RADIUS <= arena
+        (cap,) = grid["steps"]
+        assert cap == 1000 * math.ceil(17 * turn(n) / turn(20))
+        for signal in ("nest_gradient", "food_gradient"):
+            (hops,) = grid.get(f"signals.{signal}.gradient.max_hops", [PAPER_MAX_HOPS])
+            assert hops >= 2 * n / 4 and hops == max(PAPER_MAX_HOPS, n // 2)
+
+
+def test_the_largest_grid_builds_into_worlds_of_a_thousand_robots() -> None:
+    sweep = load_sweep(SCALING, seed_count=1, only={"swarm.robots": [1000]})
+    assert Counter(c.scenario for c in sweep.cells) == {"gradient": 11, "sweeper": 11, "adaptive": 11}
+    for cell in sweep.cells:
+        model = cell.loaded.model
+        assert model.swarm.robots == 1000 and model.world.arena_radius == 250.0 and model.steps == 712_000
+        assert model.signals["nest_gradient"].gradient is not None
+        assert model.signals["nest_gradient"].gradient.max_hops == 500
+    assert max(c.food_distance for c in sweep.cells) == 200.0
+
+
+@pytest.mark.slow
+def test_every_cell_of_the_study_loads() -> None:
+    sweep = load_sweep(SCALING)
+    pairs = Counter((c.scenario, c.loaded.model.swarm.robots) for c in sweep.cells)
+    assert set(pairs) == {(a, n) for a in ("gradient", "sweeper", "adaptive") for n in SIZES}
+    assert pairs[("gradient", 20)] == 10 and all(k == 11 for (_, n), k in pairs.items() if n != 20)
+    assert sweep.runs == 3900 and sweep.seeds == tuple(range(20))
