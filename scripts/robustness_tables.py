@@ -26,6 +26,7 @@ from swarmbt.experiments.store import ResultsStore, RunRow
 
 ALGORITHMS = ("gradient", "sweeper", "adaptive")
 FRACTIONS = (0.0, 0.05, 0.1, 0.2, 0.4)
+OWN_SIZE = 20  # the swarm size of the study's scenarios, where the grid does not set swarm.robots
 Key = tuple[str, str, float, int | None, float]  # algorithm, mode, fraction, robots, distance
 
 
@@ -106,10 +107,10 @@ def size_tables(groups: dict[Key, list[RunRow]]) -> None:
         print(f"\nMotor failure over swarm size, food at {d:g} m (20 robots: the scenarios' own size)\n")
         print("| robots | algorithm | " + " | ".join(f"{f:.0%}" for f in FRACTIONS) + " |")
         print("|---|---|" + "---|" * len(FRACTIONS))
-        for robots in (sizes[0], None, *sizes[1:]):
+        for robots in sorted([*sizes, None], key=lambda r: OWN_SIZE if r is None else r):
             for algorithm in ALGORITHMS:
                 row = [found_cell(c) for c in cells(groups, algorithm, "motor", robots, [d])]
-                print(f"| {robots or 20} | {algorithm} | " + " | ".join(row) + " |")
+                print(f"| {robots or OWN_SIZE} | {algorithm} | " + " | ".join(row) + " |")
 
 
 def main() -> None:
