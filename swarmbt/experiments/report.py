@@ -55,7 +55,9 @@ from pathlib import Path
 from typing import Any
 
 from .regions import Boundary, area_weights, boundary
+from .robustness import robustness
 from .scaling import ScalingPoint, scaling
+from .stats import mean_sd, median, nearest_rank
 from .store import DISTANCE_KEY, PROVENANCE_EXTRA, ResultsStore, RunRow
 
 __all__ = [
@@ -87,17 +89,6 @@ LOOSE_SYNC_STEPS = 30
 has to cross the whole line, up to 20 hops, and each hop costs a step."""
 
 
-def mean_sd(values: Sequence[float]) -> tuple[float | None, float | None]:
-    """Mean and sample standard deviation (n - 1); ``(None, None)`` for no values, sd 0 for one."""
-    if not values:
-        return None, None
-    mean = math.fsum(values) / len(values)
-    if len(values) < 2:
-        return mean, 0.0
-    var = math.fsum((v - mean) ** 2 for v in values) / (len(values) - 1)
-    return mean, math.sqrt(var)
-
-
 def _weighted_mean_sd(pairs: Sequence[tuple[float, float]]) -> tuple[float | None, float | None]:
     """Weighted mean and sd of ``(weight, value)`` pairs, with the reliability-weights correction."""
     total = sum(w for w, _ in pairs)
@@ -110,29 +101,6 @@ def _weighted_mean_sd(pairs: Sequence[tuple[float, float]]) -> tuple[float | Non
     denom = total - squares / total
     var = sum(w * (v - mean) ** 2 for w, v in pairs) / denom if denom > 0 else 0.0
     return mean, math.sqrt(max(0.0, var))
-
-
-def median(values: Sequence[float]) -> float | None:
-    """The median (the mean of the two middle values for an even count); ``None`` for no values."""
-    if not values:
-        return None
-    ordered = sorted(values)
-    mid = len(ordered) // 2
-    if len(ordered) % 2:
-        return float(ordered[mid])
-    return (ordered[mid - 1] + ordered[mid]) / 2
-
-
-def nearest_rank(values: Sequence[int], percent: float) -> int | None:
-    """The nearest-rank ``percent``-th percentile: the ``ceil(percent/100 · n)``-th smallest value.
-
-    Always one of ``values`` (never interpolated); ``None`` for no values.
-    """
-    if not values:
-        return None
-    ordered = sorted(values)
-    rank = max(1, math.ceil(percent * len(ordered) / 100))
-    return ordered[min(rank, len(ordered)) - 1]
 
 
 @dataclass(frozen=True)
@@ -476,8 +444,6 @@ def build_report(
     whole_limit: float | None = None,
 ) -> Report:
     """The report of ``rows``: one series per scenario (and non-distance grid point), in first-seen order."""
-    from .robustness import robustness
-
     all_rows = list(rows)
     # Grid keys that take more than one value within a scenario split it into several series;
     # a key with one value (a sweep that fixes swarm.robots, say) names nothing.

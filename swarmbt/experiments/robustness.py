@@ -21,7 +21,7 @@ from typing import Any
 
 from swarmbt.scenario.model import ROBOT_FAULTS
 
-from .report import mean_sd, median
+from .stats import mean_sd, median
 from .store import ROBOTS_KEY, RunRow
 
 FAULTS_KEY = "faults"
