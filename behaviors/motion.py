@@ -263,9 +263,11 @@ class MoveAlongForce(Node):
                     crowd = heard.count(at_nest)
                     hold[h] = crowd <= p.nest_crowd
                     if p.nest_leave_chance < 1.0:
-                        small = crowd == p.nest_crowd + 1
-                        stay = ctx.uniform(self.stream, idx[h]) >= np.float64(p.nest_leave_chance)
-                        hold[h] |= small & stay
+                        # a robot's coin depends on (world, step, stream, robot) only, so drawing
+                        # it for the small groups alone gives every robot the same coin
+                        small = h[crowd == p.nest_crowd + 1]
+                        if len(small):
+                            hold[small] = ctx.uniform(self.stream, idx[small]) >= np.float64(p.nest_leave_chance)
             still = hold if still is None else still | hold
         if still is None:
             ctx.set_motion(idx, gain * fx, gain * fy)

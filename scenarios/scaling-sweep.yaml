@@ -11,7 +11,7 @@
 #   most 4 others cover a disc of area about N·π·r_c²/5, radius F(N) = r_c·√(N/5) (2 m at N = 20);
 #   the 20-robot gradient's measured boundary is 1.24 m (docs/experiments.md), so if it grows like
 #   the field it lies near g(N) = 1.24·√(N/20) m, and at most about F(N) = 1.6·g(N). The sweeper's
-#   line: N robots about 0.17 m apart reach s(N) = 0.17·N m (3.4 m at N = 20; measured 3.37 m).
+#   line: N robots about 0.17 m apart reach s(N) = 0.17·N m (3.4 m at N = 20; measured 3.38 m).
 # * Distances: g(N) × 0.6, 0.8, 1, 1.3, 1.6 (the last is F(N)); s(N) × 0.6, 0.8, 0.9, 1, 1.15; and
 #   one point between, √(1.6·g · 0.6·s), in case the line falls far short of s(N). Rounded to
 #   0.25 m below 10 m, to 1 m from 10 to 100 m, to 10 m beyond. N = 20 also has 3.25 m, so that

@@ -19,9 +19,9 @@ from __future__ import annotations
 import argparse
 from collections import defaultdict
 from collections.abc import Iterable, Sequence
-from statistics import median
 
-from swarmbt.experiments.robustness import BASELINE, ROBOTS_KEY, STUDY_MODES, fault_point
+from swarmbt.experiments.robustness import BASELINE, ROBOTS_KEY, STUDY_MODES, fault_point, first_switch_spread
+from swarmbt.experiments.stats import median
 from swarmbt.experiments.store import ResultsStore, RunRow
 
 ALGORITHMS = ("gradient", "sweeper", "adaptive")
@@ -73,13 +73,6 @@ def success_tables(groups: dict[Key, list[RunRow]]) -> None:
                 print(f"| {mode.replace('_', ' ')} | {algorithm} | " + " | ".join(row) + " |")
 
 
-def first_switch(row: RunRow) -> dict[str, object] | None:
-    for s in row.switches or []:
-        if s["from"] == "gradient" and s["to"] == "sweeper":
-            return s
-    return None
-
-
 def synchrony_table(groups: dict[Key, list[RunRow]]) -> None:
     distances = sorted({k[4] for k in groups if k[3] is None})
     print("\nAdaptive, distances pooled: worlds that switched gradient → sweeper, the share of them within "
@@ -89,12 +82,12 @@ def synchrony_table(groups: dict[Key, list[RunRow]]) -> None:
     for mode in STUDY_MODES:
         out = []
         for rows in cells(groups, "adaptive", mode, None, distances):
-            spreads = [int(s["spread"]) for r in rows if (s := first_switch(r)) is not None]  # type: ignore[call-overload]
+            spreads = [s for s in (first_switch_spread(r) for r in rows) if s is not None]
             if not spreads:
                 out.append(f"0/{len(rows)}")
                 continue
             within = sum(x <= 20 for x in spreads) / len(spreads)
-            out.append(f"{len(spreads)}/{len(rows)}, {within:.0%} ({median(spreads):g})")
+            out.append(f"{len(spreads)}/{len(rows)}, {within:.0%} ({median(spreads) or 0:g})")
         print(f"| {mode.replace('_', ' ')} | " + " | ".join(out) + " |")
 
 

@@ -83,7 +83,9 @@ class Point:
         }
 
 
-def _first_switch_spread(row: RunRow) -> int | None:
+def first_switch_spread(row: RunRow) -> int | None:
+    """The spread of the run's first colony switch (gradient → sweeper for the adaptive colony);
+    ``None`` when it never switched or its switches were not recorded."""
     switches = row.switches or []
     return int(switches[0]["spread"]) if switches else None
 
@@ -91,7 +93,7 @@ def _first_switch_spread(row: RunRow) -> int | None:
 def _point(scenario: str, mode: str, fraction: float, robots: int | None, rows: Sequence[RunRow]) -> Point:
     found = [r for r in rows if r.found]
     t_mean, t_sd = mean_sd([float(r.time_found) for r in found if r.time_found is not None])
-    spreads = [s for s in (_first_switch_spread(r) for r in rows) if s is not None]
+    spreads = [s for s in (first_switch_spread(r) for r in rows) if s is not None]
     struck = [len(r.faults) for r in rows if r.faults is not None]
     return Point(
         scenario,
