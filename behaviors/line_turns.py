@@ -19,6 +19,8 @@ Such a step is not counted, and the measurement starts afresh from there.
 
 * :class:`TrackLine` -- measure, and add the change since the last measurement to ``line_angle``;
 * :class:`LineTurnsAtLeast` -- SUCCESS once ``line_angle`` is at least ``turns`` full turns.
+* :class:`LineStalled` -- SUCCESS while the puller's clock has turned ``turns`` full turns since
+  the line last moved: a line caught in a knot round the nest, which its pullers must pull free.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 
 from ._conditions import TurnsCondition
-from ._util import require_signal, verdict
+from ._util import CLOCK_ANGLE, CLOCK_ANGLE_SPEC, TWO_PI, require_signal, verdict
 
 LINE_ANGLE = "line_angle"
 LINE_ANGLE_SPEC = KeySpec(
@@ -120,4 +122,48 @@ class LineTurnsAtLeast(TurnsCondition):
     key_spec = LINE_ANGLE_SPEC
 
 
-__all__ = ["LINE_ANGLE", "LINE_DIRECTION", "LineTurnsAtLeast", "TrackLine"]
+STALL_CLOCK = "stall_clock"
+STALL_CLOCK_SPEC = KeySpec(np.float64, 0.0, "clock_angle when this puller last saw its line turn by `progress`")
+STALL_LINE = "stall_line"
+STALL_LINE_SPEC = KeySpec(np.float64, 0.0, "line_angle when this puller last saw its line turn by `progress`")
+
+
+@register
+class LineStalled(Node):
+    """Pullers: SUCCESS while the clock has turned ``turns`` full turns since the line last moved.
+
+    The line has moved when ``line_angle`` (``track_line``) differs by ``progress`` radians or
+    more from its value at the last mark; the robot then marks both angles afresh.
+    """
+
+    name = "line_stalled"
+    kind = "condition"
+    primary = "turns"
+
+    class Params(NodeParams):
+        turns: float = Field(default=1.0, gt=0.0, description="full turns of the clock without the line moving")
+        progress: float = Field(
+            default=float(np.pi / 8), gt=0.0, description="radians the line must turn to count as moving"
+        )
+
+    params: Params
+
+    def blackboard_keys(self) -> dict[str, KeySpec]:
+        return {
+            CLOCK_ANGLE: CLOCK_ANGLE_SPEC,
+            LINE_ANGLE: LINE_ANGLE_SPEC,
+            STALL_CLOCK: STALL_CLOCK_SPEC,
+            STALL_LINE: STALL_LINE_SPEC,
+        }
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        clock = ctx.bb[CLOCK_ANGLE][idx].astype(np.float64)
+        line = ctx.bb[LINE_ANGLE][idx].astype(np.float64)
+        mark_clock, mark_line = ctx.bb[STALL_CLOCK], ctx.bb[STALL_LINE]
+        moved = np.abs(line - mark_line[idx]) >= np.float64(self.params.progress)
+        mark_clock[idx[moved]] = clock[moved]
+        mark_line[idx[moved]] = line[moved]
+        return verdict(clock - mark_clock[idx] >= np.float64(self.params.turns) * TWO_PI)
+
+
+__all__ = ["LINE_ANGLE", "LINE_DIRECTION", "LineStalled", "LineTurnsAtLeast", "TrackLine"]

@@ -7,6 +7,7 @@ signals:
   walker_gradient: {gradient: {source: hears_walker, relay: beacon, max_hops: 8}}
   sweeping: {flood: {}}   # raised by every robot in the sweeper phase: the news that the sweep began
   give_up: {flood: {}}
+  puller_gradient: {gradient: {source: puller, relay: all}}   # hops to a puller: a sweeper out of reach of both walks
 phases:
   initial: gradient
   gradient:

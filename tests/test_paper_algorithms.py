@@ -286,3 +286,39 @@ def test_sweeper_never_reaches_food_beyond_its_line() -> None:
 def test_adaptive_uses_the_gradient_phase_for_near_food() -> None:
     near = _found("adaptive", 0.75, 4, 1500)
     assert sum(r.found_in_phase == "gradient" for r in near) >= 3
+
+
+# -- lines that do not form (traced in docs/experiments.md) ------------------------------------
+
+
+@pytest.mark.slow
+def test_pullers_caught_in_a_knot_at_the_nest_let_go_of_the_springs_and_pull_their_line_free() -> None:
+    # seed 40: the colony switches with both pullers on the nest, the line forms on both sides of
+    # them, and for a whole turn of a puller's clock nothing moves; then they pull free and it turns
+    sim = _sim("adaptive", [40], "world.food.distance=2.0")
+    pullers = sim.bb["puller"].astype(bool)
+    for _ in range(2000):
+        sim.step()
+    assert (np.hypot(*sim.pos[0][pullers].T) < 0.4).all()  # beside the nest
+    held = sim.bb["line_angle"][pullers].copy()
+    stalled = False
+    for _ in range(2800):
+        sim.step()
+        stalled |= bool((sim.bb["clock_angle"] - sim.bb["stall_clock"] >= 2 * np.pi)[pullers].any())
+    assert stalled
+    assert sim.metrics.time_found[0] < 0
+    assert (np.hypot(*sim.pos[0][pullers].T) > 0.5).all()  # out on a line
+    assert (sim.bb["line_angle"][pullers] - held > np.pi / 2).all()  # which turns
+
+
+@pytest.mark.slow
+def test_sweepers_cut_off_from_both_pullers_walk_until_they_find_them() -> None:
+    # seed 15: both pullers stand in a beacon field cut off from the nest; the other thirteen
+    # switch to the sweeper without them, walk once they have heard of no puller for 1000 steps,
+    # bring the news of the sweep to the cut-off field, and the whole colony sweeps
+    sim = _sim("adaptive", [15], "world.food.distance=2.0")
+    sweeper = sim.machine.names.index("sweeper")
+    _run_until(sim, lambda s: bool(s.metrics.time_found[0] >= 0), 8000)
+    result = sim.results()[0]
+    assert result.found_in_phase == "sweeper"
+    assert (sim.bb["phase"] == sweeper).all()

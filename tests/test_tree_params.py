@@ -72,6 +72,7 @@ def test_library_trees_declare_the_paper_constants_with_their_shipped_values() -
     assert {k: v["default"] for k, v in sweep.items()} == {
         "spring_a": 2.5, "spring_b": 0.25, "clock_c": 0.125, "clock_period_base": 1000.0,
         "clock_period_per_hop": 1000.0, "move_gain": 0.5, "nest_crowd": 1, "nest_leave_chance": 0.5,
+        "stall_turns": 1.0,
     }
     assert {k: v["default"] for k, v in describe_tree("beacon")["params"].items()} == {
         "beacon_crowd": 5, "beacon_leave_chance": 0.2,
@@ -304,6 +305,7 @@ name: s
 extends: include/paper.yaml
 signals:
   sweeping: {flood: {}}
+  puller_gradient: {gradient: {source: puller, relay: all}}
 phases:
   initial: sweeper
   sweeper:
@@ -314,7 +316,7 @@ phases:
 def test_undeclared_signal_of_a_library_tree_is_reported_at_the_phase() -> None:
     err = _error(ADAPTIVE)
     assert not isinstance(err, ScenarioErrors)
-    assert str(err).startswith("s.yaml:8:11: phases.sweeper.tree: tree 'adaptive_sweeper' needs the flood 'give_up'")
+    assert str(err).startswith("s.yaml:9:11: phases.sweeper.tree: tree 'adaptive_sweeper' needs the flood 'give_up'")
     assert "declare it under signals:, e.g. give_up: {flood: {}}" in err.message
     assert "swarmbt/trees" not in str(err)
 
@@ -346,7 +348,7 @@ def test_a_library_tree_used_from_an_inline_tree_is_reported_at_the_phase() -> N
         "trees:\n  mine:\n    sequence: [{subtree: adaptive_sweeper}]\n"
     )
     err = _error(text)
-    assert str(err).startswith("s.yaml:8:11: phases.sweeper.tree: tree 'mine' needs the flood 'give_up'")
+    assert str(err).startswith("s.yaml:9:11: phases.sweeper.tree: tree 'mine' needs the flood 'give_up'")
     assert "its subtree 'adaptive_sweeper'" in err.message
 
 
@@ -355,7 +357,7 @@ def test_an_unknown_signal_in_your_own_tree_stays_at_your_line() -> None:
         "trees:\n  mine:\n    sequence: [{emit_flood: give_upp}]\n"
     )
     err = _error(text)
-    assert str(err).startswith("s.yaml:11:29: trees.mine.sequence[0].emit_flood: unknown signal 'give_upp'")
+    assert str(err).startswith("s.yaml:12:29: trees.mine.sequence[0].emit_flood: unknown signal 'give_upp'")
 
 
 # -- errors: declarations and references -----------------------------------------------------------------

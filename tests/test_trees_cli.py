@@ -61,7 +61,8 @@ def test_trees_json_has_the_contract_shape() -> None:
     by_name = {t["name"]: t for t in trees}
     adaptive = by_name["adaptive_sweeper"]
     assert adaptive["signals"] == {
-        "food_gradient": "gradient", "give_up": "flood", "nest_gradient": "gradient", "sweeping": "flood",
+        "food_gradient": "gradient", "give_up": "flood", "nest_gradient": "gradient",
+        "puller_gradient": "gradient", "sweeping": "flood",
     }
     assert adaptive["roles"] == ["beacon", "walker"]
     assert adaptive["params"]["give_up_turns"] == {

@@ -83,6 +83,13 @@ def instantiate_leaves(spec: TreeSpec, *, tree_name: str, world: WorldInfo) -> d
     return out
 
 
+def _same_default(a: object, b: object) -> bool:
+    """Equal defaults, counting NaN equal to NaN (a key "not measured yet" declared by two nodes)."""
+    if a == b:
+        return True
+    return isinstance(a, float) and isinstance(b, float) and bool(np.isnan(a) and np.isnan(b))
+
+
 def merge_blackboard_keys(leaves: dict[str, Node]) -> dict[str, KeySpec]:
     """Union of the leaves' declared keys; a key declared with two dtypes or defaults is an error."""
     keys: dict[str, KeySpec] = {}
@@ -91,7 +98,7 @@ def merge_blackboard_keys(leaves: dict[str, Node]) -> dict[str, KeySpec]:
             old = keys.get(key)
             if old is None:
                 keys[key] = spec
-            elif np.dtype(old.dtype) != np.dtype(spec.dtype) or old.default != spec.default:
+            elif np.dtype(old.dtype) != np.dtype(spec.dtype) or not _same_default(old.default, spec.default):
                 raise RegistryError(
                     f"blackboard key '{key}' is declared with different types or defaults "
                     f"by two nodes of one tree (the second at position '{pos}', {type(leaf).__name__})"

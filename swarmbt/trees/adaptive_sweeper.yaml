@@ -7,15 +7,26 @@
 # the nest (measured with its compass and the bearing to its neighbour nearer the nest, not read
 # off its clock: a line that lags its clock or stands still has not swept), it floods give_up,
 # which moves every robot that hears it to the random-walk phase.
+#
+# A robot that has heard of no puller (puller_gradient, relayed by every robot) for as long as the
+# shortest turn of the clock takes is in a part of the colony that no puller can pull: a robot cut
+# off alone, or robots whose pullers were left behind in a beacon field cut off from the nest.
+# Without a puller its line can never turn, so it could never sweep nor give up; it walks instead,
+# as the walkers do, and rejoins the springs as soon as it hears of a puller again. Food heard of
+# comes first: a walking robot that hears the food gradient forages like the rest.
 description: >-
   The adaptive algorithm's sweeper phase (paper 3.3.1): the sweeper, flooding 'sweeping' to the
   rest of the colony, and 'give_up' once a puller has seen the line turn give_up_turns times round
-  the nest without food.
+  the nest without food; a robot that hears of no puller for lost_steps steps walks until it does.
 params:
   give_up_turns:
     type: float
     default: 2
     description: full turns of the line round the nest, as a puller measures it, before it floods give_up
+  lost_steps:
+    type: int
+    default: 1000
+    description: steps without hearing of a puller before a robot walks to find the line again
 root:
   sequence:
     - emit_flood: sweeping
@@ -26,4 +37,9 @@ root:
             - track_line: nest_gradient
             - line_turns_at_least: $give_up_turns
             - emit_flood: give_up
+        - label: "no puller heard of for a whole shortest turn: walk until one is"
+          sequence:
+            - signal_zero_for: {signal: puller_gradient, steps: $lost_steps}
+            - signal_zero_for: {signal: food_gradient, steps: 1}
+            - random_walk
         - subtree: sweeper

@@ -5,6 +5,10 @@
 # while they hear at most one other robot at the nest, anchoring the line's root; of three at the
 # nest each moves on with a coin flip a step, so they leave one at a time and two stay.
 #
+# A puller whose line has not moved while its clock turned a whole turn lets go of the springs and
+# follows the clock force alone until the line moves again: caught with its line in a knot of
+# robots round the nest, the clock force alone is too weak to pull it out against its links.
+#
 # The spring is summed over relative-neighbourhood links (a neighbour counts unless some heard
 # robot is nearer both to the robot and to it), pullers ignore each other and never block a link:
 # the paper's all-neighbour sum keeps 20 robots with a 1 m range in a round clump that the pullers
@@ -46,10 +50,20 @@ params:
     type: float
     default: 0.5
     description: chance a step that each robot of a group one larger than nest_crowd at the nest moves on
+  stall_turns:
+    type: float
+    default: 1
+    description: full turns of a puller's clock without its line moving before it lets go of the springs
 root:
   sequence:
     - set_role: beacon
-    - line_spring: {a: $spring_a, b: $spring_b, relative: true, pullers_apart: true}
+    - selector:
+        - label: "puller whose line stands still: the clock force alone"
+          sequence:
+            - is_puller
+            - failure_is_success: {track_line: nest_gradient}
+            - line_stalled: {turns: $stall_turns}
+        - line_spring: {a: $spring_a, b: $spring_b, relative: true, pullers_apart: true}
     - failure_is_success:
         sequence:
           - is_puller

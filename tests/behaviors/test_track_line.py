@@ -7,7 +7,7 @@ import pytest
 
 from swarmbt.bt import status as st
 from swarmbt.errors import ScenarioError
-from swarmbt.testing import NodeHarness, assert_rows_independent
+from swarmbt.testing import NodeHarness, TreeHarness, assert_rows_independent
 
 SIGNALS = {"nest_gradient": "gradient"}
 
@@ -114,3 +114,16 @@ def test_rows_independent() -> None:
     hops(h, [3, 2, 3, 4, 1, 0])
     h.set("line_direction", [0.1, np.nan, 0.2, 1.0, 1.5, np.nan])
     assert_rows_independent(h)
+
+
+@pytest.mark.parametrize("executor", ["batched", "py_trees"])
+def test_a_tree_may_track_the_line_twice_a_tick_and_counts_each_turn_once(executor: str) -> None:
+    # the sweep tree's pullers track their line, and the adaptive sweeper's give-up check does too
+    # (its key, line_direction, starts as NaN in both: one declaration, not a conflict)
+    tree = {"sequence": [{"track_line": "nest_gradient"}, {"track_line": "nest_gradient"}]}
+    h = TreeHarness(tree, executor=executor, robots=2, pullers=[0], signals=SIGNALS)  # type: ignore[arg-type]
+    hops(h, [3, 2])
+    for k in range(21):
+        line_at(h, 2 * np.pi * k / 20)
+        h.tick()
+    assert h.bb["line_angle"][0] == pytest.approx(2 * np.pi)
