@@ -4,6 +4,8 @@
     python scripts/fidelity_checks.py turns    # adaptive, food 4.5 m: how far the line really turned
                                                # when the colony gave the sweeper up
     python scripts/fidelity_checks.py reach --seeds 20   # sweeper, food 4.5 m: the line's shape
+    python scripts/fidelity_checks.py stall --seeds 20   # sweeper, food 4.5 m: how long a working
+                                                         # line stands still
 
 ``nest``: the gradient algorithm with the food out of reach, seeds 0–39; at steps 100, 200 and 300,
 how many worlds have no robot holding a nest hop count (nothing could bring food home there).
@@ -18,6 +20,11 @@ pullers measured (``line_angle``) and what their clocks said (``clock_angle``). 
 4000, 8000 and 12 000, the line's reach (the farthest robot from the nest), the worlds in which every
 robot hears a neighbour, the pullers' nest hop counts, and the largest distance of a robot from the
 nest–puller axis (the table of docs/calibration-sweeper.md, "How far the line reaches").
+
+``stall``: the sweeper alone with the food out of reach, steps 300 to 8000; for every world, the
+longest its pullers' clocks ran (in turns) without the line moving by the ``progress`` of
+``line_stalled`` (``clock_angle − stall_clock``), the margin behind the sweep tree's
+``stall_turns``.
 
 Each prints a plain table; ``--seeds N`` changes the number of worlds.
 """
@@ -124,12 +131,30 @@ def reach(seeds: int) -> None:
               f"{hops.min()}–{hops.max()} | {np.median(offset):.2f} m |")
 
 
+def stall(seeds: int) -> None:
+    """The longest a working line stood still, in turns of its pullers' clocks, per world."""
+    loaded = load_scenario(ROOT / "scenarios/sweeper.yaml", ["world.food.distance=4.5"])
+    sim = Simulation(loaded.model, loaded.trees, list(range(seeds)), steps=8000)
+    pullers = sim.bb["puller"].astype(bool)
+    worst = np.zeros(int(pullers.sum()))
+    for t in range(1, 8001):
+        sim.step()
+        if t > 300:  # the line is forming before that, and its clock barely started
+            worst = np.maximum(worst, (sim.bb["clock_angle"] - sim.bb["stall_clock"])[pullers])
+    per_world = (worst / (2 * math.pi)).reshape(sim.worlds, -1).max(axis=1)
+    print("| seed | longest stand-still (turns of the clock) |")
+    print("|---|---|")
+    for seed, value in zip(sim.seeds, per_world.tolist(), strict=True):
+        print(f"| {seed} | {value:.2f} |")
+    print(f"largest {per_world.max():.2f}, median {np.median(per_world):.2f} turns")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("check", choices=["nest", "turns", "reach"])
+    parser.add_argument("check", choices=["nest", "turns", "reach", "stall"])
     parser.add_argument("--seeds", type=int, default=40)
     args = parser.parse_args()
-    {"nest": nest, "turns": turns, "reach": reach}[args.check](args.seeds)
+    {"nest": nest, "turns": turns, "reach": reach, "stall": stall}[args.check](args.seeds)
 
 
 if __name__ == "__main__":
