@@ -45,6 +45,8 @@ keeps order, so ``float32(a) < float32(b)`` implies ``a < b``; float32 ties go t
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -344,53 +346,111 @@ def _every_pair_hypot(
 # -- over the pairs heard --------------------------------------------------------------------------------
 
 _SETTLE_PAIRS = 1 << 16  # (link, blocker) candidates left: from this few, test them all at once
-_MATRIX_CELLS = 1 << 22  # robots × senders up to which the matrices may be laid out
+_MATRIX_CELLS = 1 << 22  # robots × columns up to which the matrices may be laid out
 _CROWD = 8  # ... and are, in a world above the crossover, when a robot hears an eighth of it or more
+_PADDED = 2  # pairs laid out a robot a row while the rows' padding at most doubles the cells
+_WIDTH_STEP = 8  # ... the rows this many columns wider at a time (fewer fresh scratch arrays)
 _KEPT_CELLS = 1 << 18  # from this many cells the matrices' buffers are kept from call to call
 
+Layout = Literal["auto", "radio", "padded", "senders", "pairs"]
 
-def relative_heard(heard: Heard, links: NDArray[np.bool_], blockers: NDArray[np.bool_]) -> NDArray[np.bool_]:
+
+def relative_heard(
+    heard: Heard, links: NDArray[np.bool_], blockers: NDArray[np.bool_], *, layout: Layout = "auto"
+) -> NDArray[np.bool_]:
     """Per pair of ``heard``, whether it is one of ``links`` that no ``blockers`` pair of the same
     robot blocks (the module's definition).
 
-    Two ways, the same answer: for worlds of up to ``DENSE_UP_TO`` robots, and for crowds in which
-    a robot hears an eighth of its world or more (a thousand robots in the shipped start cluster
-    hear some 300 others each), the pairs are laid out as the (robots, n) matrices of
-    :func:`relative_links` and its float32 search runs on them, measured the quicker there; for
-    larger, sparser worlds the search runs over the pairs, :func:`relative_pairs`, in time
-    proportional to them. The matrices are never laid out beyond ``_MATRIX_CELLS`` cells.
+    The pairs are laid out as the (robots, columns) matrices of :func:`relative_links`, whose
+    float32 search runs on them; the test never asks which sender a column is, only for its range
+    and offset, so any layout that keeps a robot's pairs in its own row gives the same answer.
+    ``layout`` chooses one (the tests compare them); ``"auto"`` takes
+
+    * ``"radio"``, the radio's own matrices, one column per sender of the world, where it holds
+      them (worlds of up to ``DENSE_UP_TO`` robots) and the world is that small or crowded (a robot
+      hears an eighth of its world or more): no laying out;
+    * else ``"padded"``, a robot's pairs side by side, column ``c`` its ``c``-th pair, the rows as
+      wide as the most pairs a robot heard: about as many cells as pairs while robots hear alike
+      many, as in a large world. Measured 4 times quicker than ``"pairs"`` in the 10,000-robot
+      start cluster (16 against 68 ms) and 2.3 times at 1,000 robots;
+    * where the rows would be more than half padding (a few robots hear many more than the rest),
+      ``"senders"``, one column per sender of the world, as the radio's, if the world is small or
+      crowded as above;
+    * else ``"pairs"``, :func:`relative_pairs`: the same search over the pairs, in time
+      proportional to them.
+
+    The matrices are never laid out beyond ``_MATRIX_CELLS`` cells.
     """
     n = heard.hood.links.n
     m = len(heard.rows)
-    crowded = m * n <= _CROWD * len(heard)  # robots hear a good share of their world
-    if m * n > _MATRIX_CELLS or not (n <= DENSE_UP_TO or crowded):
+    pairs = len(heard)
+    if not pairs:
+        return np.zeros(0, dtype=np.bool_)
+    if layout == "auto":
+        small = m * n <= _MATRIX_CELLS and (n <= DENSE_UP_TO or m * n <= _CROWD * pairs)
+        if heard.hood.matrices is not None and small:
+            layout = "radio"
+        elif m * _width(heard) <= min(_MATRIX_CELLS, _PADDED * pairs):
+            layout = "padded"
+        else:
+            layout = "senders" if small else "pairs"
+    if layout == "pairs":
         return relative_pairs(heard.receiver, heard.range, heard.rel_x, heard.rel_y, links, blockers)
-    cell = heard.receiver * n + heard.sender_id
-    # the cells of senders not heard are never links, so whatever values they hold are never read;
-    # a crowd's matrices are kept from call to call (fresh ones that size cost their page faults),
-    # small ones made afresh (the batched executor's row sets change size from tick to tick)
-    reuse = m * n >= _KEPT_CELLS
-    if reuse:
-        grids: list[NDArray[np.bool_]] = scratch((m, n), 2, "relative_heard_links", np.bool_)
-        for grid in grids:
-            grid.fill(False)
-    else:
-        grids = [np.zeros((m, n), dtype=np.bool_) for _ in range(2)]
-    for grid, mask in zip(grids, (links, blockers), strict=True):
-        grid.reshape(-1)[cell.compress(mask)] = True
-    floats: list[NDArray[np.float64]]
-    if heard.hood.matrices is not None:  # the radio holds them: its rows, no laying out
+    if layout == "padded":
+        width = _width(heard)
+        slot = np.arange(pairs) - np.repeat(heard.indptr[:-1], np.diff(heard.indptr))
+        return _laid_out(heard.receiver * width + slot, (m, width), links, blockers, None, heard)
+    floats = None
+    if layout == "radio":
+        if heard.hood.matrices is None:
+            raise ValueError("this radio holds no matrices")
         whole = heard.hood.matrices()
         every = heard.rows is heard.hood.of().rows  # the view of every row
         floats = list(whole) if every else [values.take(heard.rows, axis=0) for values in whole]
+    elif layout != "senders":
+        raise ValueError(f"unknown layout {layout!r} (auto, radio, padded, senders, pairs)")
+    return _laid_out(heard.receiver * n + heard.sender_id, (m, n), links, blockers, floats, heard)
+
+
+def _width(heard: Heard) -> int:
+    """Columns of the padded rows: the most pairs a robot heard, rounded up to ``_WIDTH_STEP``."""
+    width = int(np.diff(heard.indptr).max(initial=0))
+    return width + -width % _WIDTH_STEP
+
+
+def _laid_out(
+    cell: NDArray[np.intp],
+    shape: tuple[int, int],
+    links: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    floats: list[NDArray[np.float64]] | None,
+    heard: Heard,
+) -> NDArray[np.bool_]:
+    """:func:`relative_links` on ``shape`` matrices holding pair ``p`` at flat cell ``cell[p]``
+    (each receiver's pairs in its own row), read back per pair. ``floats`` are the range, rel_x and
+    rel_y matrices when the radio already holds them; else they are laid out from the pairs."""
+    m, width = shape
+    # the cells no pair fills are never links nor blockers, so whatever values they hold are never
+    # read; large matrices are kept from call to call (fresh ones that size cost their page faults),
+    # small ones made afresh (the batched executor's row sets change size from tick to tick)
+    reuse = m * width >= _KEPT_CELLS
+    if reuse:
+        grids: list[NDArray[np.bool_]] = scratch(shape, 2, "relative_heard_links", np.bool_)
+        for grid in grids:
+            grid.fill(False)
     else:
-        floats = scratch((m, n), 3, "relative_heard_values") if reuse else [np.empty((m, n)) for _ in range(3)]
+        grids = [np.zeros(shape, dtype=np.bool_) for _ in range(2)]
+    for grid, mask in zip(grids, (links, blockers), strict=True):
+        grid.reshape(-1)[cell.compress(mask)] = True
+    if floats is None:
+        floats = scratch(shape, 3, "relative_heard_values") if reuse else [np.empty(shape) for _ in range(3)]
         for values, per_pair in zip(floats, (heard.range, heard.rel_x, heard.rel_y), strict=True):
             values.fill(0.0)
             values.reshape(-1).put(cell, per_pair)
     kept = relative_links(grids[0], grids[1], floats[0], floats[1], floats[2])
-    if kept.T.flags.c_contiguous:  # laid out sender by sender (the float32 search's result)
-        return kept.T.reshape(-1).take(heard.sender_id * m + heard.receiver)
+    if kept.T.flags.c_contiguous:  # laid out column by column (the float32 search's result)
+        row, column = np.divmod(cell, width)
+        return kept.T.reshape(-1).take(column * m + row)
     return np.ascontiguousarray(kept).reshape(-1).take(cell)
 
 

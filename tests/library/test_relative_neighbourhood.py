@@ -18,7 +18,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
+from swarmbt import pmath
 from swarmbt.behaviors import _relative as rel
+from swarmbt.neighbourhood import Neighbourhood
+from swarmbt.world.neighbours import find_neighbours
 
 Arrays = tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
 
@@ -186,3 +189,87 @@ def test_empty_inputs() -> None:
         empty = np.zeros(shape, dtype=bool)
         z = np.zeros(shape)
         assert rel.relative_links(empty, empty, z, z, z).shape == shape
+
+
+# -- the layouts of relative_heard: pairs of a neighbourhood, laid out each way -------------------------
+
+
+def _hood(seed: int, worlds: int, n: int, spread: float) -> Neighbourhood:
+    """A sparse radio's neighbourhood: robots spread at random, a quarter on a 0.25 m lattice (equal
+    ranges), the last three on the first three (range 0), a few clumped (rows of unequal length)."""
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(-spread, spread, (worlds, n, 2))
+    pos[:, : n // 4] = np.round(pos[:, : n // 4] * 4.0) / 4.0
+    pos[:, n // 4 : n // 4 + n // 10] = rng.uniform(-0.1, 0.1, (worlds, n // 10, 2))
+    pos[:, -3:] = pos[:, :3]
+    sin, cos = pmath.sincos(rng.uniform(-np.pi, np.pi, (worlds, n)))
+    messages = {"role": np.zeros((worlds, n), dtype=np.int8)}
+    return Neighbourhood(find_neighbours(pos, 1.0, method="grid"), messages, cos.reshape(-1), sin.reshape(-1))
+
+
+LAYOUTS = ("padded", "senders", "pairs")
+
+
+@pytest.mark.parametrize(("worlds", "n", "spread"), [(1, 8, 0.5), (3, 40, 1.0), (2, 300, 3.0), (1, 1200, 4.0)])
+def test_every_layout_of_the_pairs_gives_the_search_over_the_pairs(worlds: int, n: int, spread: float) -> None:
+    # relative_pairs is held to the definition above; the matrix layouts must give its answer
+    hood = _hood(worlds * n, worlds, n, spread)
+    rows = worlds * n
+    rng = np.random.default_rng(n)
+    for idx in (None, np.sort(rng.choice(rows, rows // 3, replace=False)), np.array([rows - 1]),
+                rng.integers(0, rows, rows // 2 + 2)):
+        heard = hood.of(idx)
+        links = (heard.range > 0) & (rng.random(len(heard)) < 0.9)
+        blockers = links & (rng.random(len(heard)) < 0.8)
+        want = rel.relative_heard(heard, links, blockers, layout="pairs")
+        assert np.array_equal(want, rel.relative_pairs(heard.receiver, heard.range, heard.rel_x, heard.rel_y,
+                                                       links, blockers))
+        for layout in (*LAYOUTS, "auto"):
+            got = rel.relative_heard(heard, links, blockers, layout=layout)
+            assert got.dtype == np.bool_ and np.array_equal(got, want), layout
+
+
+def test_the_padded_rows_are_taken_where_robots_hear_alike_many() -> None:
+    # a start cluster: 1,200 robots on a 0.3 m lattice, a little jittered
+    rng = np.random.default_rng(3)
+    g = np.arange(40) * 0.3
+    pos = np.stack(np.meshgrid(g, g[:30]), axis=-1).reshape(1, 1200, 2) + rng.uniform(-0.02, 0.02, (1, 1200, 2))
+    sin, cos = pmath.sincos(rng.uniform(-np.pi, np.pi, 1200))
+    hood = Neighbourhood(find_neighbours(pos, 1.0), {}, cos, sin)
+    heard = hood.of()
+    assert heard.hood.matrices is None
+    assert len(heard.rows) * rel._width(heard) <= rel._PADDED * len(heard)
+    calls: list[tuple[int, int]] = []
+    real = rel.relative_links
+
+    def spy(*arrays: NDArray[np.generic]) -> NDArray[np.bool_]:
+        calls.append(arrays[0].shape)
+        return real(*arrays)  # type: ignore[arg-type]
+
+    try:
+        rel.relative_links = spy  # type: ignore[assignment]
+        rel.relative_heard(heard, heard.range > 0, heard.range > 0)
+    finally:
+        rel.relative_links = real  # type: ignore[assignment]
+    assert calls == [(1200, rel._width(heard))]
+
+
+def test_a_radio_that_holds_matrices_is_read_in_place_on_every_layout() -> None:
+    mask, blockers, ranges, rel_x, rel_y = radio_like(np.random.default_rng(12), 4, 20, 0.5)
+    bearing = np.arctan2(rel_y, rel_x)
+    hood = Neighbourhood.from_matrices(mask, ranges, rel_x, rel_y, bearing, {})
+    heard = hood.of()
+    want = rel._every_pair_hypot(mask, blockers, ranges, rel_x, rel_y)
+    cell = heard.receiver * 20 + heard.sender_id
+    keep = blockers.reshape(-1).take(cell)
+    for layout in ("radio", *LAYOUTS, "auto"):
+        got = rel.relative_heard(heard, np.ones(len(heard), dtype=bool), keep, layout=layout)
+        assert np.array_equal(got, want.reshape(-1).take(cell)), layout
+
+
+def test_an_unknown_layout_is_refused() -> None:
+    heard = _hood(1, 1, 30, 1.0).of()
+    with pytest.raises(ValueError, match="layout"):
+        rel.relative_heard(heard, heard.range > 0, heard.range > 0, layout="diagonal")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="matrices"):
+        rel.relative_heard(heard, heard.range > 0, heard.range > 0, layout="radio")
