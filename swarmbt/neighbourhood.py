@@ -185,6 +185,10 @@ class Neighbourhood:
             raise ValueError(f"unknown per-pair field {name!r} (rel_x, rel_y, bearing)")
         memo = self._memo.get(name)
         if memo is None:
+            if pairs is None:  # every pair at once: no indexing
+                values = self._compute(name, None)
+                self._memo[name] = (values, np.ones(len(self.links), dtype=np.bool_))
+                return values
             memo = self._memo[name] = (np.empty(len(self.links)), np.zeros(len(self.links), dtype=np.bool_))
         values, known = memo
         if pairs is None:
@@ -201,19 +205,23 @@ class Neighbourhood:
             known[missing] = True
         return values.take(pairs)
 
-    def _compute(self, name: str, at: IntArray) -> F64:
-        """``name`` at pairs ``at``: the receiver-frame offsets ``c * dx + s * dy`` and
-        ``c * dy - s * dx`` (``c``, ``s`` the receiver's heading's cosine and sine) with the
-        second product added into the first, as :meth:`Neighbours.relative` and the dense arrays
-        compute them; the bearing their :func:`pmath.atan2`."""
+    def _compute(self, name: str, at: IntArray | None) -> F64:
+        """``name`` at pairs ``at`` (every pair when ``None``): the receiver-frame offsets
+        ``c * dx + s * dy`` and ``c * dy - s * dx`` (``c``, ``s`` the receiver's heading's cosine
+        and sine) with the second product added into the first, as :meth:`Neighbours.relative` and
+        the dense arrays compute them; the bearing their :func:`pmath.atan2`."""
         if name == "bearing":
             return pmath.atan2(self.field("rel_y", at), self.field("rel_x", at))
         if self._cos is None or self._sin is None:
             raise ValueError("this neighbourhood was built without headings: no rel_x, rel_y or bearing")
         links = self.links
-        receivers = links.receivers.take(at)
-        c, s = self._cos.take(receivers), self._sin.take(receivers)
-        dx, dy = links.dx.take(at), links.dy.take(at)
+        if at is None:
+            c, s = self._pair_cos_sin
+            dx, dy = links.dx, links.dy
+        else:
+            receivers = links.receivers.take(at)
+            c, s = self._cos.take(receivers), self._sin.take(receivers)
+            dx, dy = links.dx.take(at), links.dy.take(at)
         if name == "rel_x":
             out = c * dx
             out += s * dy
@@ -221,6 +229,13 @@ class Neighbourhood:
             out = c * dy
             out -= s * dx
         return out
+
+    @cached_property
+    def _pair_cos_sin(self) -> tuple[F64, F64]:
+        """Each pair's receiver's heading's cosine and sine: read by both offsets of every pair."""
+        assert self._cos is not None and self._sin is not None
+        receivers = self.links.receivers
+        return self._cos.take(receivers), self._sin.take(receivers)
 
     def sent(self, key: str) -> np.ndarray:
         """(pairs,) what the sender of each of the batch's pairs broadcast for ``key``; gathered

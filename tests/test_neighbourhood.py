@@ -370,6 +370,18 @@ def test_pick_by_name_reads_only_the_picked_pairs_and_gives_what_the_arrays_give
         heard.pick(pair, "colour")
 
 
+def test_a_field_read_whole_first_is_the_field_read_a_few_pairs_at_a_time() -> None:
+    world = _world(43, 2, 300, 6.0)
+    links, messages = world.hood.links, world.hood.messages
+    rng = np.random.default_rng(43)
+    for name in ("rel_x", "rel_y", "bearing"):
+        whole = Neighbourhood(links, messages, world.hood._cos, world.hood._sin).field(name)
+        bit = Neighbourhood(links, messages, world.hood._cos, world.hood._sin)
+        few = rng.choice(len(links), len(links) // 5, replace=False)
+        assert np.array_equal(_bits(bit.field(name, few)), _bits(whole.take(few))), name
+        assert np.array_equal(_bits(bit.field(name)), _bits(whole)), name
+
+
 def test_closer_is_the_pairs_within_a_smaller_range() -> None:
     world = _world(42, 2, 129, 3.0)
     rng = np.random.default_rng(42)
