@@ -45,7 +45,7 @@ keeps order, so ``float32(a) < float32(b)`` implies ``a < b``; float32 ties go t
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -255,13 +255,21 @@ def _settle(
     definition in float64, every blocker at once -- for the few links a search leaves last, where
     one pass over (links, n) costs less than the rounds that would try their blockers one by one."""
     rj = ranges[rows, senders][:, None]
-    rk = ranges.take(rows, axis=0)  # take copies whole rows: faster than ranges[rows]
-    dx = rel_x.take(rows, axis=0) - rel_x[rows, senders][:, None]
-    dy = rel_y.take(rows, axis=0) - rel_y[rows, senders][:, None]
+    rk = _rows(ranges, rows)
+    dx = _rows(rel_x, rows) - rel_x[rows, senders][:, None]
+    dy = _rows(rel_y, rows) - rel_y[rows, senders][:, None]
     with np.errstate(over="ignore", invalid="ignore"):
-        nearer = blockers.take(rows, axis=0) & (rk < rj)
+        nearer = _rows(blockers, rows) & (rk < rj)
         hit = _within(dx, dy, rj, rj * rj, nearer)
     return np.asarray(hit.any(axis=1), dtype=np.bool_)
+
+
+def _rows(a: NDArray[Any], rows: NDArray[np.intp]) -> NDArray[Any]:
+    """``a[rows]``, copied whole rows at a time (quicker than fancy indexing), or for an array
+    stored column by column (a transposed view) each column's entries at ``rows``."""
+    if a.flags.f_contiguous and not a.flags.c_contiguous:
+        return a.T.take(rows, axis=1).T
+    return a.take(rows, axis=0)
 
 
 def _within(
@@ -399,7 +407,9 @@ def relative_heard(
     if layout == "padded":
         width = _width(heard)
         slot = np.arange(pairs) - np.repeat(heard.indptr[:-1], np.diff(heard.indptr))
-        return _laid_out(heard.receiver * width + slot, (m, width), links, blockers, None, heard)
+        slot *= m
+        slot += heard.receiver
+        return _laid_out(slot, (m, width), links, blockers, None, heard, by_column=True)
     floats = None
     if layout == "radio":
         if heard.hood.matrices is None:
@@ -425,32 +435,44 @@ def _laid_out(
     blockers: NDArray[np.bool_],
     floats: list[NDArray[np.float64]] | None,
     heard: Heard,
+    *,
+    by_column: bool = False,
 ) -> NDArray[np.bool_]:
-    """:func:`relative_links` on ``shape`` matrices holding pair ``p`` at flat cell ``cell[p]``
-    (each receiver's pairs in its own row), read back per pair. ``floats`` are the range, rel_x and
-    rel_y matrices when the radio already holds them; else they are laid out from the pairs."""
+    """:func:`relative_links` on ``shape`` (rows, columns) matrices holding pair ``p`` at flat
+    cell ``cell[p]`` (each receiver's pairs in its own row), read back per pair. ``floats`` are the
+    range, rel_x and rel_y matrices when the radio already holds them; else they are laid out from
+    the pairs, and with ``by_column`` stored column by column (``cell`` counts down the columns),
+    the layout the float32 search works in, so that it need not transpose them."""
     m, width = shape
+    store = (width, m) if by_column else shape
     # the cells no pair fills are never links nor blockers, so whatever values they hold are never
     # read; large matrices are kept from call to call (fresh ones that size cost their page faults),
     # small ones made afresh (the batched executor's row sets change size from tick to tick)
     reuse = m * width >= _KEPT_CELLS
     if reuse:
-        grids: list[NDArray[np.bool_]] = scratch(shape, 2, "relative_heard_links", np.bool_)
+        grids: list[NDArray[np.bool_]] = scratch(store, 2, "relative_heard_links", np.bool_)
         for grid in grids:
             grid.fill(False)
     else:
-        grids = [np.zeros(shape, dtype=np.bool_) for _ in range(2)]
+        grids = [np.zeros(store, dtype=np.bool_) for _ in range(2)]
     for grid, mask in zip(grids, (links, blockers), strict=True):
         grid.reshape(-1)[cell.compress(mask)] = True
     if floats is None:
-        floats = scratch(shape, 3, "relative_heard_values") if reuse else [np.empty(shape) for _ in range(3)]
+        floats = scratch(store, 3, "relative_heard_values") if reuse else [np.empty(store) for _ in range(3)]
         for values, per_pair in zip(floats, (heard.range, heard.rel_x, heard.rel_y), strict=True):
             values.fill(0.0)
             values.reshape(-1).put(cell, per_pair)
+    if by_column:
+        grids, floats = [a.T for a in grids], [a.T for a in floats]
     kept = relative_links(grids[0], grids[1], floats[0], floats[1], floats[2])
-    if kept.T.flags.c_contiguous:  # laid out column by column (the float32 search's result)
+    if kept.T.flags.c_contiguous:  # stored column by column (the float32 search's result)
+        if by_column:
+            return kept.T.reshape(-1).take(cell)
         row, column = np.divmod(cell, width)
         return kept.T.reshape(-1).take(column * m + row)
+    if by_column:
+        row, column = np.divmod(cell, m)
+        cell = column * width + row
     return np.ascontiguousarray(kept).reshape(-1).take(cell)
 
 
