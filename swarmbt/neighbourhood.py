@@ -428,9 +428,8 @@ class Heard:
         if keep.shape != (len(self),):
             raise ValueError(f"keep has shape {keep.shape}, expected one flag per pair ({len(self)},)")
         at = np.flatnonzero(keep)
-        kept = np.concatenate([[0], np.cumsum(keep, dtype=np.intp)])
         pairs = at if self._pairs is None else self._pairs.take(at)
-        out = Heard(self.hood, self.rows, kept.take(self.indptr), pairs)
+        out = Heard(self.hood, self.rows, np.searchsorted(at, self.indptr), pairs)  # pairs kept before each row's
         for name in ("receiver", "sender", "sender_id", "range", "rel_x", "rel_y", "bearing"):
             if name in self.__dict__:  # already gathered: narrow it rather than gather again
                 out.__dict__[name] = self.__dict__[name].take(at)

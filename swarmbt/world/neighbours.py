@@ -122,17 +122,17 @@ class Neighbours:
         keep = np.asarray(keep, dtype=np.bool_)
         if keep.shape != self.senders.shape:
             raise ValueError(f"keep has shape {keep.shape}, expected one flag per pair {self.senders.shape}")
-        kept = np.concatenate([[0], np.cumsum(keep, dtype=np.intp)])
+        at = np.flatnonzero(keep)  # once, then a take per array: quicker than five boolean masks
         return Neighbours(
             self.worlds,
             self.n,
             self.radius,
-            kept.take(self.indptr),
-            self.receivers[keep],
-            self.senders[keep],
-            self.dx[keep],
-            self.dy[keep],
-            self.dist[keep],
+            np.searchsorted(at, self.indptr),  # the pairs kept before each receiver's first
+            self.receivers.take(at),
+            self.senders.take(at),
+            self.dx.take(at),
+            self.dy.take(at),
+            self.dist.take(at),
         )
 
     def within(self, radius: float, *, strict: bool = False) -> Neighbours:
