@@ -12,10 +12,12 @@ exactly that result, bit for bit: the two executors tick a row alone or all rows
 must agree on every link of the sweeper's line.
 
 The node reads what a robot heard as a list of pairs (:class:`swarmbt.neighbourhood.Heard`), and
-:func:`relative_heard` is its entry point. For worlds of up to ``DENSE_UP_TO`` robots it lays the
-pairs out as (rows, n) matrices, one column per sender of the world, and runs the matrix paths
-below, measured the quickest where a robot hears most of its world; for larger worlds it runs
-:func:`relative_pairs`, the same search over the pairs, in time proportional to them.
+:func:`relative_heard` is its entry point. It lays the pairs out as (rows, columns) matrices, one
+row per robot, and runs the matrix paths below: for worlds of up to ``DENSE_UP_TO`` robots one
+column per sender of the world (the dense radio's own matrices), for larger worlds a robot's pairs
+side by side (*padded rows*, as wide as the most pairs a robot heard). Where padded rows would be
+mostly padding it runs :func:`relative_pairs`, the same search over the pairs, in time
+proportional to them.
 
 Which matrix path runs depends on the size:
 
