@@ -192,6 +192,10 @@ class Neighbourhood:
             memo = self._memo[name] = (np.empty(len(self.links)), np.zeros(len(self.links), dtype=np.bool_))
         values, known = memo
         if pairs is None:
+            if 2 * np.count_nonzero(known) < len(known):  # mostly unknown: every pair afresh
+                values = self._compute(name, None)  # the known ones come out the same bits
+                self._memo[name] = (values, np.ones(len(self.links), dtype=np.bool_))
+                return values
             if not known.all():
                 missing = np.flatnonzero(~known)
                 values[missing] = self._compute(name, missing)

@@ -376,10 +376,11 @@ def test_a_field_read_whole_first_is_the_field_read_a_few_pairs_at_a_time() -> N
     rng = np.random.default_rng(43)
     for name in ("rel_x", "rel_y", "bearing"):
         whole = Neighbourhood(links, messages, world.hood._cos, world.hood._sin).field(name)
-        bit = Neighbourhood(links, messages, world.hood._cos, world.hood._sin)
-        few = rng.choice(len(links), len(links) // 5, replace=False)
-        assert np.array_equal(_bits(bit.field(name, few)), _bits(whole.take(few))), name
-        assert np.array_equal(_bits(bit.field(name)), _bits(whole)), name
+        for share in (5, 2, 1.25):  # a fifth, half, four fifths read first (then the rest at once)
+            bit = Neighbourhood(links, messages, world.hood._cos, world.hood._sin)
+            few = rng.choice(len(links), int(len(links) / share), replace=False)
+            assert np.array_equal(_bits(bit.field(name, few)), _bits(whole.take(few))), name
+            assert np.array_equal(_bits(bit.field(name)), _bits(whole)), name
 
 
 def test_closer_is_the_pairs_within_a_smaller_range() -> None:
