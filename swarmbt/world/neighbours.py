@@ -101,12 +101,22 @@ class Neighbours:
     @property
     def sender_ids(self) -> IntArray:
         """(pairs,) each sender's index within its world (the dense arrays' column ``j``)."""
-        return self.senders % self.n if self.n else self.senders.copy()
+        return self._within_world(self.senders)
 
     @property
     def receiver_ids(self) -> IntArray:
         """(pairs,) each receiver's index within its world (the dense arrays' row ``i``)."""
-        return self.receivers % self.n if self.n else self.receivers.copy()
+        return self._within_world(self.receivers)
+
+    def _within_world(self, rows: IntArray) -> IntArray:
+        """``rows % n`` for rows of the pairs' own worlds (a sender shares its receiver's world): the
+        rows less each receiver's world's first row, which costs a subtraction a pair instead of
+        an integer division (the rows themselves in a batch of one world)."""
+        if self.worlds <= 1 or not self.n:
+            return rows.copy()
+        first = np.arange(self.rows, dtype=np.intp)
+        first -= first % self.n  # each receiver's world's first row
+        return rows - first.repeat(np.diff(self.indptr))
 
     def counts(self) -> IntArray:
         """(rows,) how many pairs each receiver has."""

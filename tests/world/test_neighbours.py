@@ -247,3 +247,12 @@ def test_bad_arguments_are_refused() -> None:
         find_neighbours(np.zeros((1, 3, 2)), np.inf, method="grid")
     with pytest.raises(ValueError, match="unknown method"):
         find_neighbours(np.zeros((1, 3, 2)), 1.0, method="tree")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("worlds", "n"), [(1, 300), (4, 60), (2, 1)])
+def test_ids_within_the_world_are_the_rows_modulo_n(worlds: int, n: int) -> None:
+    nb = find_neighbours(_awkward(np.random.default_rng(worlds * n), worlds, n, 3.0), 1.0, method="grid")
+    for links in (nb, nb.placed(np.arange(1, 2 * worlds, 2), 2 * worlds)):
+        assert np.array_equal(links.sender_ids, links.senders % n)
+        assert np.array_equal(links.receiver_ids, links.receivers % n)
+        assert links.sender_ids is not links.senders
