@@ -12,10 +12,12 @@ exactly that result, bit for bit: the two executors tick a row alone or all rows
 must agree on every link of the sweeper's line.
 
 The node reads what a robot heard as a list of pairs (:class:`swarmbt.neighbourhood.Heard`), and
-:func:`relative_heard` is its entry point. For worlds of up to ``DENSE_UP_TO`` robots it lays the
-pairs out as (rows, n) matrices, one column per sender of the world, and runs the matrix paths
-below, measured the quickest where a robot hears most of its world; for larger worlds it runs
-:func:`relative_pairs`, the same search over the pairs, in time proportional to them.
+:func:`relative_heard` is its entry point. It lays the pairs out as (rows, columns) matrices, one
+row per robot, and runs the matrix paths below: for worlds of up to ``DENSE_UP_TO`` robots one
+column per sender of the world (the dense radio's own matrices), for larger worlds a robot's pairs
+side by side (*padded rows*, as wide as the most pairs a robot heard). Where padded rows would be
+mostly padding it runs :func:`relative_pairs`, the same search over the pairs, in time
+proportional to them.
 
 Which matrix path runs depends on the size:
 
@@ -44,6 +46,8 @@ keeps order, so ``float32(a) < float32(b)`` implies ``a < b``; float32 ties go t
 """
 
 from __future__ import annotations
+
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -253,13 +257,21 @@ def _settle(
     definition in float64, every blocker at once -- for the few links a search leaves last, where
     one pass over (links, n) costs less than the rounds that would try their blockers one by one."""
     rj = ranges[rows, senders][:, None]
-    rk = ranges.take(rows, axis=0)  # take copies whole rows: faster than ranges[rows]
-    dx = rel_x.take(rows, axis=0) - rel_x[rows, senders][:, None]
-    dy = rel_y.take(rows, axis=0) - rel_y[rows, senders][:, None]
+    rk = _rows(ranges, rows)
+    dx = _rows(rel_x, rows) - rel_x[rows, senders][:, None]
+    dy = _rows(rel_y, rows) - rel_y[rows, senders][:, None]
     with np.errstate(over="ignore", invalid="ignore"):
-        nearer = blockers.take(rows, axis=0) & (rk < rj)
+        nearer = _rows(blockers, rows) & (rk < rj)
         hit = _within(dx, dy, rj, rj * rj, nearer)
     return np.asarray(hit.any(axis=1), dtype=np.bool_)
+
+
+def _rows(a: NDArray[Any], rows: NDArray[np.intp]) -> NDArray[Any]:
+    """``a[rows]``, copied whole rows at a time (quicker than fancy indexing), or for an array
+    stored column by column (a transposed view) each column's entries at ``rows``."""
+    if a.flags.f_contiguous and not a.flags.c_contiguous:
+        return a.T.take(rows, axis=1).T
+    return a.take(rows, axis=0)
 
 
 def _within(
@@ -344,53 +356,125 @@ def _every_pair_hypot(
 # -- over the pairs heard --------------------------------------------------------------------------------
 
 _SETTLE_PAIRS = 1 << 16  # (link, blocker) candidates left: from this few, test them all at once
-_MATRIX_CELLS = 1 << 22  # robots × senders up to which the matrices may be laid out
+_MATRIX_CELLS = 1 << 22  # robots × columns up to which the matrices may be laid out
 _CROWD = 8  # ... and are, in a world above the crossover, when a robot hears an eighth of it or more
+_PADDED = 2  # pairs laid out a robot a row while the rows' padding at most doubles the cells
+_WIDTH_STEP = 8  # ... the rows this many columns wider at a time (fewer fresh scratch arrays)
 _KEPT_CELLS = 1 << 18  # from this many cells the matrices' buffers are kept from call to call
 
+Layout = Literal["auto", "radio", "padded", "senders", "pairs"]
 
-def relative_heard(heard: Heard, links: NDArray[np.bool_], blockers: NDArray[np.bool_]) -> NDArray[np.bool_]:
+
+def relative_heard(
+    heard: Heard, links: NDArray[np.bool_], blockers: NDArray[np.bool_], *, layout: Layout = "auto"
+) -> NDArray[np.bool_]:
     """Per pair of ``heard``, whether it is one of ``links`` that no ``blockers`` pair of the same
     robot blocks (the module's definition).
 
-    Two ways, the same answer: for worlds of up to ``DENSE_UP_TO`` robots, and for crowds in which
-    a robot hears an eighth of its world or more (a thousand robots in the shipped start cluster
-    hear some 300 others each), the pairs are laid out as the (robots, n) matrices of
-    :func:`relative_links` and its float32 search runs on them, measured the quicker there; for
-    larger, sparser worlds the search runs over the pairs, :func:`relative_pairs`, in time
-    proportional to them. The matrices are never laid out beyond ``_MATRIX_CELLS`` cells.
+    The pairs are laid out as the (robots, columns) matrices of :func:`relative_links`, whose
+    float32 search runs on them; the test never asks which sender a column is, only for its range
+    and offset, so any layout that keeps a robot's pairs in its own row gives the same answer.
+    ``layout`` chooses one (the tests compare them); ``"auto"`` takes
+
+    * ``"radio"``, the radio's own matrices, one column per sender of the world, where it holds
+      them (worlds of up to ``DENSE_UP_TO`` robots) and the world is that small or crowded (a robot
+      hears an eighth of its world or more): no laying out;
+    * else ``"padded"``, a robot's pairs side by side, column ``c`` its ``c``-th pair, the rows as
+      wide as the most pairs a robot heard: about as many cells as pairs while robots hear alike
+      many, as in a large world. Measured 4 times quicker than ``"pairs"`` in the 10,000-robot
+      start cluster (16 against 68 ms) and 2.3 times at 1,000 robots;
+    * where the rows would be more than half padding (a few robots hear many more than the rest),
+      ``"senders"``, one column per sender of the world, as the radio's, if the world is small or
+      crowded as above;
+    * else ``"pairs"``, :func:`relative_pairs`: the same search over the pairs, in time
+      proportional to them.
+
+    The matrices are never laid out beyond ``_MATRIX_CELLS`` cells.
     """
     n = heard.hood.links.n
     m = len(heard.rows)
-    crowded = m * n <= _CROWD * len(heard)  # robots hear a good share of their world
-    if m * n > _MATRIX_CELLS or not (n <= DENSE_UP_TO or crowded):
+    pairs = len(heard)
+    if not pairs:
+        return np.zeros(0, dtype=np.bool_)
+    if layout == "auto":
+        small = m * n <= _MATRIX_CELLS and (n <= DENSE_UP_TO or m * n <= _CROWD * pairs)
+        if heard.hood.matrices is not None and small:
+            layout = "radio"
+        elif m * _width(heard) <= min(_MATRIX_CELLS, _PADDED * pairs):
+            layout = "padded"
+        else:
+            layout = "senders" if small else "pairs"
+    if layout == "pairs":
         return relative_pairs(heard.receiver, heard.range, heard.rel_x, heard.rel_y, links, blockers)
-    cell = heard.receiver * n + heard.sender_id
-    # the cells of senders not heard are never links, so whatever values they hold are never read;
-    # a crowd's matrices are kept from call to call (fresh ones that size cost their page faults),
-    # small ones made afresh (the batched executor's row sets change size from tick to tick)
-    reuse = m * n >= _KEPT_CELLS
-    if reuse:
-        grids: list[NDArray[np.bool_]] = scratch((m, n), 2, "relative_heard_links", np.bool_)
-        for grid in grids:
-            grid.fill(False)
-    else:
-        grids = [np.zeros((m, n), dtype=np.bool_) for _ in range(2)]
-    for grid, mask in zip(grids, (links, blockers), strict=True):
-        grid.reshape(-1)[cell.compress(mask)] = True
-    floats: list[NDArray[np.float64]]
-    if heard.hood.matrices is not None:  # the radio holds them: its rows, no laying out
+    if layout == "padded":
+        width = _width(heard)
+        slot = np.arange(pairs) - np.repeat(heard.indptr[:-1], np.diff(heard.indptr))
+        slot *= m
+        slot += heard.receiver
+        return _laid_out(slot, (m, width), links, blockers, None, heard, by_column=True)
+    floats = None
+    if layout == "radio":
+        if heard.hood.matrices is None:
+            raise ValueError("this radio holds no matrices")
         whole = heard.hood.matrices()
         every = heard.rows is heard.hood.of().rows  # the view of every row
         floats = list(whole) if every else [values.take(heard.rows, axis=0) for values in whole]
+    elif layout != "senders":
+        raise ValueError(f"unknown layout {layout!r} (auto, radio, padded, senders, pairs)")
+    return _laid_out(heard.receiver * n + heard.sender_id, (m, n), links, blockers, floats, heard)
+
+
+def _width(heard: Heard) -> int:
+    """Columns of the padded rows: the most pairs a robot heard, rounded up to ``_WIDTH_STEP``."""
+    width = int(np.diff(heard.indptr).max(initial=0))
+    return width + -width % _WIDTH_STEP
+
+
+def _laid_out(
+    cell: NDArray[np.intp],
+    shape: tuple[int, int],
+    links: NDArray[np.bool_],
+    blockers: NDArray[np.bool_],
+    floats: list[NDArray[np.float64]] | None,
+    heard: Heard,
+    *,
+    by_column: bool = False,
+) -> NDArray[np.bool_]:
+    """:func:`relative_links` on ``shape`` (rows, columns) matrices holding pair ``p`` at flat
+    cell ``cell[p]`` (each receiver's pairs in its own row), read back per pair. ``floats`` are the
+    range, rel_x and rel_y matrices when the radio already holds them; else they are laid out from
+    the pairs, and with ``by_column`` stored column by column (``cell`` counts down the columns),
+    the layout the float32 search works in, so that it need not transpose them."""
+    m, width = shape
+    store = (width, m) if by_column else shape
+    # the cells no pair fills are never links nor blockers, so whatever values they hold are never
+    # read; large matrices are kept from call to call (fresh ones that size cost their page faults),
+    # small ones made afresh (the batched executor's row sets change size from tick to tick)
+    reuse = m * width >= _KEPT_CELLS
+    if reuse:
+        grids: list[NDArray[np.bool_]] = scratch(store, 2, "relative_heard_links", np.bool_)
+        for grid in grids:
+            grid.fill(False)
     else:
-        floats = scratch((m, n), 3, "relative_heard_values") if reuse else [np.empty((m, n)) for _ in range(3)]
+        grids = [np.zeros(store, dtype=np.bool_) for _ in range(2)]
+    for grid, mask in zip(grids, (links, blockers), strict=True):
+        grid.reshape(-1)[cell.compress(mask)] = True
+    if floats is None:
+        floats = scratch(store, 3, "relative_heard_values") if reuse else [np.empty(store) for _ in range(3)]
         for values, per_pair in zip(floats, (heard.range, heard.rel_x, heard.rel_y), strict=True):
             values.fill(0.0)
             values.reshape(-1).put(cell, per_pair)
+    if by_column:
+        grids, floats = [a.T for a in grids], [a.T for a in floats]
     kept = relative_links(grids[0], grids[1], floats[0], floats[1], floats[2])
-    if kept.T.flags.c_contiguous:  # laid out sender by sender (the float32 search's result)
-        return kept.T.reshape(-1).take(heard.sender_id * m + heard.receiver)
+    if kept.T.flags.c_contiguous:  # stored column by column (the float32 search's result)
+        if by_column:
+            return kept.T.reshape(-1).take(cell)
+        row, column = np.divmod(cell, width)
+        return kept.T.reshape(-1).take(column * m + row)
+    if by_column:
+        row, column = np.divmod(cell, m)
+        cell = column * width + row
     return np.ascontiguousarray(kept).reshape(-1).take(cell)
 
 

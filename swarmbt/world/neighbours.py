@@ -101,12 +101,22 @@ class Neighbours:
     @property
     def sender_ids(self) -> IntArray:
         """(pairs,) each sender's index within its world (the dense arrays' column ``j``)."""
-        return self.senders % self.n if self.n else self.senders.copy()
+        return self._within_world(self.senders)
 
     @property
     def receiver_ids(self) -> IntArray:
         """(pairs,) each receiver's index within its world (the dense arrays' row ``i``)."""
-        return self.receivers % self.n if self.n else self.receivers.copy()
+        return self._within_world(self.receivers)
+
+    def _within_world(self, rows: IntArray) -> IntArray:
+        """``rows % n`` for rows of the pairs' own worlds (a sender shares its receiver's world): the
+        rows less each receiver's world's first row, which costs a subtraction a pair instead of
+        an integer division (the rows themselves in a batch of one world)."""
+        if self.worlds <= 1 or not self.n:
+            return rows.copy()
+        first = np.arange(self.rows, dtype=np.intp)
+        first -= first % self.n  # each receiver's world's first row
+        return rows - first.repeat(np.diff(self.indptr))
 
     def counts(self) -> IntArray:
         """(rows,) how many pairs each receiver has."""
@@ -122,17 +132,17 @@ class Neighbours:
         keep = np.asarray(keep, dtype=np.bool_)
         if keep.shape != self.senders.shape:
             raise ValueError(f"keep has shape {keep.shape}, expected one flag per pair {self.senders.shape}")
-        kept = np.concatenate([[0], np.cumsum(keep, dtype=np.intp)])
+        at = np.flatnonzero(keep)  # once, then a take per array: quicker than five boolean masks
         return Neighbours(
             self.worlds,
             self.n,
             self.radius,
-            kept.take(self.indptr),
-            self.receivers[keep],
-            self.senders[keep],
-            self.dx[keep],
-            self.dy[keep],
-            self.dist[keep],
+            np.searchsorted(at, self.indptr),  # the pairs kept before each receiver's first
+            self.receivers.take(at),
+            self.senders.take(at),
+            self.dx.take(at),
+            self.dy.take(at),
+            self.dist.take(at),
         )
 
     def within(self, radius: float, *, strict: bool = False) -> Neighbours:
