@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import re
+import shutil
+from pathlib import Path
 
+from swarmbt.scenario.loader import load_scenario
 from tests.shipped import ROOT
 
 
@@ -34,3 +37,16 @@ def test_every_docs_page_the_readme_links_exists() -> None:
     readme = (ROOT / "README.md").read_text()
     for link in re.findall(r"\]\(((?:docs|scenarios|swarmbt)/[^)#]+)\)", readme):
         assert (ROOT / link).exists(), link
+
+
+
+def test_the_scenario_format_pages_full_example_loads(tmp_path: Path) -> None:
+    # the page opens with a whole scenario that extends include/paper.yaml: load it beside a copy
+    page = (ROOT / "docs" / "scenario-format.md").read_text()
+    example = re.findall(r"```yaml\n(.*?)```", page, re.S)[0]
+    assert example.startswith("name: adaptive")
+    (tmp_path / "include").mkdir()
+    shutil.copy(ROOT / "scenarios" / "include" / "paper.yaml", tmp_path / "include" / "paper.yaml")
+    (tmp_path / "example.yaml").write_text(example)
+    scenario = load_scenario(tmp_path / "example.yaml")
+    assert scenario.model.phases.initial == "gradient"
