@@ -157,8 +157,8 @@ class LineStalled(Node):
         }
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        clock = ctx.bb[CLOCK_ANGLE][idx].astype(np.float64)
-        line = ctx.bb[LINE_ANGLE][idx].astype(np.float64)
+        clock = ctx.bb[CLOCK_ANGLE][idx]  # float64 keys: the rows' own copies
+        line = ctx.bb[LINE_ANGLE][idx]
         mark_clock, mark_line = ctx.bb[STALL_CLOCK], ctx.bb[STALL_LINE]
         moved = np.abs(line - mark_line[idx]) >= np.float64(self.params.progress)
         mark_clock[idx[moved]] = clock[moved]

@@ -184,18 +184,16 @@ class Neighbourhood:
         if name not in ("rel_x", "rel_y", "bearing"):
             raise ValueError(f"unknown per-pair field {name!r} (rel_x, rel_y, bearing)")
         memo = self._memo.get(name)
+        if pairs is None and (memo is None or 2 * np.count_nonzero(memo[1]) < len(memo[1])):
+            # every pair, none or few of them known: all afresh, without indexing (the known ones
+            # come out the same bits)
+            values = self._compute(name, None)
+            self._memo[name] = (values, np.ones(len(self.links), dtype=np.bool_))
+            return values
         if memo is None:
-            if pairs is None:  # every pair at once: no indexing
-                values = self._compute(name, None)
-                self._memo[name] = (values, np.ones(len(self.links), dtype=np.bool_))
-                return values
             memo = self._memo[name] = (np.empty(len(self.links)), np.zeros(len(self.links), dtype=np.bool_))
         values, known = memo
         if pairs is None:
-            if 2 * np.count_nonzero(known) < len(known):  # mostly unknown: every pair afresh
-                values = self._compute(name, None)  # the known ones come out the same bits
-                self._memo[name] = (values, np.ones(len(self.links), dtype=np.bool_))
-                return values
             if not known.all():
                 missing = np.flatnonzero(~known)
                 values[missing] = self._compute(name, missing)
