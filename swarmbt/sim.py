@@ -131,7 +131,7 @@ class Simulation:
         self.pos, self.heading = start_poses(scenario, self.seeds)
         self.physics = Physics(
             self.pos,
-            arena_radius=scenario.world.arena_radius,
+            arena_radius=scenario.world.circle_radius,
             body_radius=scenario.swarm.body_radius,
             substeps=scenario.swarm.substeps,
         )
@@ -297,7 +297,7 @@ class Simulation:
         # being unchanged until then) the next step's senses
         sin_h, cos_h = pmath.sincos(self.heading)
         self._heading_cos_sin = (self.heading, cos_h, sin_h)
-        limits = {"body_radius": sw.body_radius, "arena_radius": self.scenario.world.arena_radius,
+        limits = {"body_radius": sw.body_radius, "arena_radius": self.scenario.world.circle_radius,
                   "max_speed": sw.max_speed}
         if full:
             speed = governor(speed, (cos_h, sin_h), pos_a, near, **limits)

@@ -139,7 +139,7 @@ def placement_edge(sweep: Sweep) -> float:
 
     The smallest over the sweep's cells, so the area weighting never reaches past any world's wall.
     """
-    return min(c.loaded.model.world.arena_radius - c.loaded.model.world.food.radius for c in sweep.cells)
+    return min(c.loaded.model.world.circle_radius - c.loaded.model.world.sources[0].radius for c in sweep.cells)
 
 
 # -- the comparison -----------------------------------------------------------------------------------

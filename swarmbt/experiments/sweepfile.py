@@ -251,7 +251,7 @@ class Cell:
 
     @property
     def food_distance(self) -> float:
-        return float(self.loaded.model.world.food.distance)
+        return float(self.loaded.model.world.sources[0].distance)
 
     @property
     def steps(self) -> int:

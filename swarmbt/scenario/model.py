@@ -26,41 +26,223 @@ class _Model(BaseModel):
     model_config = _CONFIG
 
 
+Point = tuple[float, float]
+"""``[x, y]`` in metres, world frame (x east, y north; the origin is the arena's centre)."""
+Coordinate = Annotated[float, Field(ge=-1000, le=1000)]
+BoundedPoint = tuple[Coordinate, Coordinate]
+
+
 class NestSpec(_Model):
-    """The nest: a disc at the origin. Robots touching it sense ``at_nest``."""
+    """The nest: a disc, at the origin unless ``at`` says otherwise. Robots touching it sense ``at_nest``."""
 
     radius: Annotated[float, Field(gt=0, le=100, description="nest radius, metres")] = 0.15
+    at: BoundedPoint = Field(default=(0.0, 0.0), description="the nest's centre [x, y], metres")
 
 
 class FoodSpec(_Model):
-    """The food source: one disc with unlimited units, placed ``distance`` metres from the nest."""
+    """One food source: a disc placed ``distance`` metres from the nest at ``bearing``, or ``at`` a point.
+
+    ``units`` omitted: endless (the paper's source). With ``units``, the source is gone once that
+    many units have been picked up. ``appears``: the first step at which the source is there.
+    """
 
     distance: Annotated[float, Field(ge=0, le=1000, description="metres from the nest centre")] = 2.0
     bearing: float | Literal["random"] = Field(
         default="random", description="radians anticlockwise from east, or 'random' (drawn from the seed)"
     )
+    at: BoundedPoint | None = Field(default=None, description="the source's centre [x, y] (instead of distance and bearing)")
     radius: Annotated[float, Field(gt=0, le=100, description="food disc radius, metres")] = 0.1
+    units: Annotated[int, Field(ge=1, le=10_000_000)] | None = Field(
+        default=None, description="food units in the source (omitted: endless)"
+    )
+    appears: Annotated[int, Field(ge=0, le=10_000_000)] = Field(
+        default=0, description="the step from which the source is there (0: from the start)"
+    )
+
+    @model_validator(mode="after")
+    def _one_placement(self) -> FoodSpec:
+        if self.at is not None:
+            given = [k for k in ("distance", "bearing") if k in self.model_fields_set]
+            if given:
+                raise ValueError(f"a source is placed by 'at' or by distance and bearing, not both (also gave {given[0]})")
+        return self
+
+    @property
+    def finite(self) -> bool:
+        """Whether the source can run out (it has ``units``)."""
+        return self.units is not None
+
+
+class CircleArena(_Model):
+    """``{circle: {radius}}``: a circular wall centred on the origin."""
+
+    radius: Annotated[float, Field(gt=0, le=1000, description="wall radius, metres")]
+
+
+class RectangleArena(_Model):
+    """``{rectangle: {width, height}}``: a rectangular wall centred on the origin."""
+
+    width: Annotated[float, Field(gt=0, le=2000, description="east-west extent, metres")]
+    height: Annotated[float, Field(gt=0, le=2000, description="north-south extent, metres")]
+
+
+class ArenaSpec(_Model):
+    """The arena's wall: exactly one of ``circle``, ``rectangle`` or ``polygon``."""
+
+    circle: CircleArena | None = None
+    rectangle: RectangleArena | None = None
+    polygon: list[BoundedPoint] | None = Field(
+        default=None, min_length=3, max_length=10_000, description="the wall's corners [[x, y], ...], in order"
+    )
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> ArenaSpec:
+        if sum(v is not None for v in (self.circle, self.rectangle, self.polygon)) != 1:
+            raise ValueError("an arena is exactly one of {circle: {radius}}, {rectangle: {width, height}}, {polygon: [[x, y], ...]}")
+        return self
+
+    @property
+    def kind(self) -> str:
+        return "circle" if self.circle is not None else "rectangle" if self.rectangle is not None else "polygon"
+
+    def corners(self) -> list[tuple[float, float]]:
+        """The wall's corners in order (rectangle and polygon arenas; a circle has none)."""
+        if self.rectangle is not None:
+            hw, hh = self.rectangle.width / 2.0, self.rectangle.height / 2.0
+            return [(-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)]
+        if self.polygon is not None:
+            return [(float(x), float(y)) for x, y in self.polygon]
+        return []
+
+
+class CircleObstacle(_Model):
+    """``{at: [x, y], radius: r}``: a round obstacle (a pillar)."""
+
+    at: BoundedPoint
+    radius: Annotated[float, Field(gt=0, le=1000, description="metres")]
+
+
+class ObstacleSpec(_Model):
+    """One obstacle: exactly one of ``segment`` (a wall of ``thickness``), ``polygon`` or ``circle``.
+
+    Robots collide with obstacles and sense them (``obstacle_ahead``) as they do the arena's wall;
+    with ``swarm.occlusion`` they also block messages.
+    """
+
+    segment: tuple[BoundedPoint, BoundedPoint] | None = Field(default=None, description="[[x, y], [x, y]]: the wall's two ends")
+    thickness: Annotated[float, Field(gt=0, le=100, description="a segment's thickness, metres")] | None = None
+    polygon: list[BoundedPoint] | None = Field(default=None, min_length=3, max_length=10_000,
+                                               description="the obstacle's corners [[x, y], ...], in order")
+    circle: CircleObstacle | None = None
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> ObstacleSpec:
+        if sum(v is not None for v in (self.segment, self.polygon, self.circle)) != 1:
+            raise ValueError(
+                "an obstacle is exactly one of {segment: [[x, y], [x, y]], thickness: t}, {polygon: [[x, y], ...]}, "
+                "{circle: {at: [x, y], radius: r}}"
+            )
+        if self.thickness is not None and self.segment is None:
+            raise ValueError("thickness belongs to a segment obstacle")
+        if self.segment is not None and self.segment[0] == self.segment[1]:
+            raise ValueError("a segment's two ends are the same point")
+        return self
+
+    @property
+    def kind(self) -> str:
+        return "segment" if self.segment is not None else "polygon" if self.polygon is not None else "circle"
+
+    @property
+    def segment_thickness(self) -> float:
+        """A segment's thickness (its default when not given)."""
+        return DEFAULT_SEGMENT_THICKNESS if self.thickness is None else self.thickness
+
+
+DEFAULT_SEGMENT_THICKNESS = 0.02
+"""Thickness of a segment obstacle that gives none, metres: the arena wall's own."""
 
 
 class WorldSpec(_Model):
-    """The arena: a circular wall around a nest at the origin and one food source."""
+    """The arena, its obstacles, the nest and the food.
 
-    arena_radius: Annotated[float, Field(gt=0, le=1000, description="wall radius, metres")] = 5.0
+    The arena is ``arena`` (circle, rectangle or polygon) or, as a shorthand for a circle,
+    ``arena_radius``; giving both is an error. The default is a circle of 5 m around the origin.
+    ``food`` is one source (a mapping) or a list of sources.
+    """
+
+    arena_radius: Annotated[float, Field(gt=0, le=1000, description="circular wall radius, metres (shorthand for arena: {circle: {radius}})")] = 5.0
+    arena: ArenaSpec | None = Field(default=None, description="{circle: {radius}}, {rectangle: {width, height}} or {polygon: [[x, y], ...]}")
+    obstacles: list[ObstacleSpec] = Field(default=[], max_length=100_000, description="walls, polygons and pillars inside the arena")
     nest: NestSpec = NestSpec()
-    food: FoodSpec = FoodSpec()
+    food: FoodSpec | list[FoodSpec] = Field(default=FoodSpec(), description="one source, or a list of sources")
 
     @model_validator(mode="after")
-    def _food_inside(self) -> WorldSpec:
-        if self.food.distance + self.food.radius > self.arena_radius:
-            raise ValueError(
-                f"food at {self.food.distance} m (radius {self.food.radius}) lies outside the arena "
-                f"(radius {self.arena_radius})"
-            )
+    def _food_listed(self) -> WorldSpec:
+        if self.arena is not None and "arena_radius" in self.model_fields_set:
+            raise ValueError("give world.arena or world.arena_radius (a circle's shorthand), not both")
+        if isinstance(self.food, list) and not self.food:
+            raise ValueError("world.food lists no source: give at least one")
+        if self.arena_kind == "circle" and not self.obstacles and self.nest.at == (0.0, 0.0):
+            for k, f in enumerate(self.sources):
+                if f.at is None and f.distance + f.radius > self.circle_radius:
+                    where = "food" if not isinstance(self.food, list) else f"food source {k}"
+                    raise ValueError(
+                        f"{where} at {f.distance} m (radius {f.radius}) lies outside the arena "
+                        f"(radius {self.circle_radius})"
+                    )
+        return self
+
+    @property
+    def circle_radius(self) -> float:
+        """The circular wall's radius (``arena.circle.radius`` or ``arena_radius``); circle arenas only."""
+        if self.arena is not None and self.arena.circle is not None:
+            return self.arena.circle.radius
+        if self.arena is not None:
+            raise ValueError(f"a {self.arena.kind} arena has no radius")
+        return self.arena_radius
+
+    @property
+    def sources(self) -> tuple[FoodSpec, ...]:
+        """Every food source, in the scenario's order (one, for a mapping)."""
+        return tuple(self.food) if isinstance(self.food, list) else (self.food,)
+
+    @property
+    def arena_kind(self) -> str:
+        """``circle``, ``rectangle`` or ``polygon``."""
+        return "circle" if self.arena is None else self.arena.kind
+
+    @property
+    def is_plain(self) -> bool:
+        """The paper's world: a circular arena, no obstacles, the nest at the origin (today's code paths)."""
+        return self.arena_kind == "circle" and not self.obstacles and self.nest.at == (0.0, 0.0)
+
+
+class ScatterSpec(_Model):
+    """``{at: [x, y], radius: r}``: robots placed at random in this disc, drawn from the world's seed."""
+
+    at: BoundedPoint
+    radius: Annotated[float, Field(gt=0, le=1000, description="metres")]
+
+
+class StartSpec(_Model):
+    """Where the robots start: a hexagonal cluster ``at`` a point with ``spacing``, or a ``scatter``.
+
+    Omitted keys: the cluster sits on the nest with ``swarm.start_spacing``.
+    """
+
+    at: BoundedPoint | None = Field(default=None, description="the cluster's centre [x, y] (default: the nest)")
+    spacing: Annotated[float, Field(gt=0, le=10, description="centre-to-centre spacing, metres")] | None = None
+    scatter: ScatterSpec | None = Field(default=None, description="robots at random in a disc instead of a cluster")
+
+    @model_validator(mode="after")
+    def _one_form(self) -> StartSpec:
+        if self.scatter is not None and (self.at is not None or self.spacing is not None):
+            raise ValueError("a start is a cluster (at, spacing) or a scatter, not both")
         return self
 
 
 class SwarmSpec(_Model):
-    """The robots: how many, their bodies, motors and radios."""
+    """The robots: how many, their bodies, motors and radios, and where they start."""
 
     robots: Annotated[int, Field(ge=1, le=10_000, description="robots per world")] = 20
     comm_range: Annotated[float, Field(gt=0, le=1000, description="radio range, metres")] = 1.0
@@ -75,11 +257,24 @@ class SwarmSpec(_Model):
         float, Field(gt=0, le=10, description="centre-to-centre spacing of the start cluster, metres")
     ] = 0.09
     substeps: Annotated[int, Field(ge=1, le=50, description="physics sub-steps per 1 s step")] = 2
+    occlusion: bool = Field(
+        default=False, description="a message is heard only along a straight line that crosses no obstacle or wall"
+    )
+    start: StartSpec | None = Field(default=None, description="{at: [x, y], spacing: s} or {scatter: {at, radius}}")
     roles: tuple[Name, ...] = Field(default=("walker", "beacon"), min_length=1, max_length=16)
     initial_role: Name = "walker"
 
+    @property
+    def spacing(self) -> float:
+        """The start cluster's spacing: ``start.spacing`` if given, else ``start_spacing``."""
+        if self.start is not None and self.start.spacing is not None:
+            return self.start.spacing
+        return self.start_spacing
+
     @model_validator(mode="after")
     def _consistent(self) -> SwarmSpec:
+        if self.start is not None and self.start.spacing is not None and "start_spacing" in self.model_fields_set:
+            raise ValueError("give swarm.start.spacing or swarm.start_spacing, not both")
         if self.pullers > self.robots:
             raise ValueError(f"pullers ({self.pullers}) cannot exceed robots ({self.robots})")
         if len(set(self.roles)) != len(self.roles):
@@ -267,11 +462,22 @@ class PhasesSpec(BaseModel):
 
 
 class StopSpec(_Model):
-    """When a world may stop before the step cap."""
+    """When a world may stop before the step cap (``steps``): the first rule that holds stops it."""
 
     after_found: Annotated[int, Field(ge=0)] | None = Field(
         default=None, description="stop a world this many steps after food was first found"
     )
+    returned: Annotated[int, Field(ge=1)] | None = Field(
+        default=None, description="stop a world once this many food units are home"
+    )
+    food_gone: bool | None = Field(default=None, description="stop a world once every finite source is empty")
+    quiet_for: Annotated[int, Field(ge=1)] | None = Field(
+        default=None, description="stop a world once no robot has changed role or phase for this many steps"
+    )
+
+    def rules(self) -> list[str]:
+        """The names of the rules given, in the order above."""
+        return [k for k in ("after_found", "returned", "food_gone", "quiet_for") if getattr(self, k) not in (None, False)]
 
 
 ROBOT_FAULTS = ("complete", "motor", "radio", "sensors")

@@ -111,8 +111,8 @@ def _assemble(sim: Simulation, trace: TraceRecorder, poses: list[tuple[NDArray[n
     sc = sim.scenario
     food = sim.food[0]
     return Recording(
-        scenario=sc.name, seed=int(sim.seeds[0]), arena_radius=sc.world.arena_radius,
-        nest_radius=sc.world.nest.radius, food=(float(food[0]), float(food[1])), food_radius=sc.world.food.radius,
+        scenario=sc.name, seed=int(sim.seeds[0]), arena_radius=sc.world.circle_radius,
+        nest_radius=sc.world.nest.radius, food=(float(food[0]), float(food[1])), food_radius=sc.world.sources[0].radius,
         comm_range=sc.swarm.comm_range, body_radius=sc.swarm.body_radius, roles=tuple(sc.swarm.roles),
         phases=tuple(sim.machine.names), trees=list(sim.machine.trees), tables=trace.tables,
         gradients=[g.name for g in sim.signals.gradients],

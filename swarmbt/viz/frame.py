@@ -157,11 +157,11 @@ MIN_HALF_SPAN = 0.5
 def bounds_for(frames: Sequence[Frame], scenario: Scenario, extent: Extent | str) -> Bounds:
     """The square shown: the whole arena (wall included), or the box around every robot, the nest
     and the food over all ``frames`` (one box for a whole animation, so it does not jump)."""
-    arena = scenario.world.arena_radius
+    arena = scenario.world.circle_radius
     whole = Bounds(0.0, 0.0, arena * 1.04)
     if Extent(extent) is Extent.arena or not frames:
         return whole
-    nest, food_r = scenario.world.nest.radius, scenario.world.food.radius
+    nest, food_r = scenario.world.nest.radius, scenario.world.sources[0].radius
     reach = 2.0 * scenario.swarm.body_radius
     lo = np.array([-nest, -nest])
     hi = np.array([nest, nest])

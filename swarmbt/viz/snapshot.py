@@ -169,7 +169,7 @@ def draw(
     r = robot_radius(sc, bounds, dpi)
     patches, collections = parts.patches, parts.collections
 
-    arena = sc.world.arena_radius
+    arena = sc.world.circle_radius
     ax.add_patch(patches.Circle((0.0, 0.0), arena, facecolor=colors.ARENA, edgecolor=colors.WALL,
                                 linewidth=_pt(2.0, dpi), zorder=0.5))
     if style.contours and style.signal is not None:
@@ -181,7 +181,7 @@ def draw(
             bar.ax.tick_params(labelsize=7)
     ax.add_patch(patches.Circle((0.0, 0.0), sc.world.nest.radius, facecolor=colors.NEST,
                                 edgecolor=colors.NEST_EDGE, linewidth=_pt(1.0, dpi), zorder=2))
-    ax.add_patch(patches.Circle(tuple(frame.food), sc.world.food.radius, facecolor=colors.FOOD,
+    ax.add_patch(patches.Circle(tuple(frame.food), sc.world.sources[0].radius, facecolor=colors.FOOD,
                                 edgecolor=colors.FOOD_EDGE, linewidth=_pt(1.0, dpi), zorder=2))
 
     links = beacon_links(frame.positions, frame.is_role(BEACON), sc.swarm.comm_range)

@@ -31,7 +31,7 @@ def pullers_of(local: NDArray[np.intp], n: int, pullers: int) -> NDArray[np.bool
 
 def food_positions(scenario: Scenario, seeds: NDArray[np.uint64]) -> NDArray[np.float64]:
     """(worlds, 2): the food centre of each world."""
-    food = scenario.world.food
+    food = scenario.world.sources[0]
     if food.bearing == "random":
         bearing = 2.0 * np.pi * rng.uniform(seeds, 0, _FOOD, 0)
     else:

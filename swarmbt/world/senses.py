@@ -41,7 +41,7 @@ def sense(
     at_nest = d_nest <= scenario.world.nest.radius + r
     fx = pos[:, :, 0] - food[:, None, 0]
     fy = pos[:, :, 1] - food[:, None, 1]
-    at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.food.radius + r
+    at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.sources[0].radius + r
 
     reach = (2.0 + OBSTACLE_GAP) * r
     if near.near_range < reach:
@@ -56,7 +56,7 @@ def sense(
         hit = (d <= reach) & (rel_x >= cone * d)
         robot_ahead[w[hit], i[hit]] = True
     # the wall: outward radial direction within the cone and within reach of the body's edge
-    gap = scenario.world.arena_radius - d_nest
+    gap = scenario.world.circle_radius - d_nest
     safe = np.where(d_nest > 0, d_nest, 1.0)
     outward = (cos_h * pos[:, :, 0] + sin_h * pos[:, :, 1]) / safe
     wall_ahead = (gap <= (1.0 + OBSTACLE_GAP) * r) & (outward >= cone)
