@@ -50,7 +50,9 @@ class FoodSpec(_Model):
     bearing: float | Literal["random"] = Field(
         default="random", description="radians anticlockwise from east, or 'random' (drawn from the seed)"
     )
-    at: BoundedPoint | None = Field(default=None, description="the source's centre [x, y] (instead of distance and bearing)")
+    at: BoundedPoint | None = Field(
+        default=None, description="the source's centre [x, y] (instead of distance and bearing)"
+    )
     radius: Annotated[float, Field(gt=0, le=100, description="food disc radius, metres")] = 0.1
     units: Annotated[int, Field(ge=1, le=10_000_000)] | None = Field(
         default=None, description="food units in the source (omitted: endless)"
@@ -64,7 +66,9 @@ class FoodSpec(_Model):
         if self.at is not None:
             given = [k for k in ("distance", "bearing") if k in self.model_fields_set]
             if given:
-                raise ValueError(f"a source is placed by 'at' or by distance and bearing, not both (also gave {given[0]})")
+                raise ValueError(
+                    f"a source is placed by 'at' or by distance and bearing, not both (also gave {given[0]})"
+                )
         return self
 
     @property
@@ -98,7 +102,9 @@ class ArenaSpec(_Model):
     @model_validator(mode="after")
     def _exactly_one(self) -> ArenaSpec:
         if sum(v is not None for v in (self.circle, self.rectangle, self.polygon)) != 1:
-            raise ValueError("an arena is exactly one of {circle: {radius}}, {rectangle: {width, height}}, {polygon: [[x, y], ...]}")
+            raise ValueError(
+                "an arena is exactly one of {circle: {radius}}, {rectangle: {width, height}}, {polygon: [[x, y], ...]}"
+            )
         return self
 
     @property
@@ -129,7 +135,9 @@ class ObstacleSpec(_Model):
     with ``swarm.occlusion`` they also block messages.
     """
 
-    segment: tuple[BoundedPoint, BoundedPoint] | None = Field(default=None, description="[[x, y], [x, y]]: the wall's two ends")
+    segment: tuple[BoundedPoint, BoundedPoint] | None = Field(
+        default=None, description="[[x, y], [x, y]]: the wall's two ends"
+    )
     thickness: Annotated[float, Field(gt=0, le=100, description="a segment's thickness, metres")] | None = None
     polygon: list[BoundedPoint] | None = Field(default=None, min_length=3, max_length=10_000,
                                                description="the obstacle's corners [[x, y], ...], in order")
@@ -170,9 +178,15 @@ class WorldSpec(_Model):
     ``food`` is one source (a mapping) or a list of sources.
     """
 
-    arena_radius: Annotated[float, Field(gt=0, le=1000, description="circular wall radius, metres (shorthand for arena: {circle: {radius}})")] = 5.0
-    arena: ArenaSpec | None = Field(default=None, description="{circle: {radius}}, {rectangle: {width, height}} or {polygon: [[x, y], ...]}")
-    obstacles: list[ObstacleSpec] = Field(default=[], max_length=100_000, description="walls, polygons and pillars inside the arena")
+    arena_radius: Annotated[
+        float, Field(gt=0, le=1000, description="circular wall radius, metres (arena: {circle: {radius}} for short)")
+    ] = 5.0
+    arena: ArenaSpec | None = Field(
+        default=None, description="{circle: {radius}}, {rectangle: {width, height}} or {polygon: [[x, y], ...]}"
+    )
+    obstacles: list[ObstacleSpec] = Field(
+        default=[], max_length=100_000, description="walls, polygons and pillars inside the arena"
+    )
     nest: NestSpec = NestSpec()
     food: FoodSpec | list[FoodSpec] = Field(default=FoodSpec(), description="one source, or a list of sources")
 
@@ -477,7 +491,8 @@ class StopSpec(_Model):
 
     def rules(self) -> list[str]:
         """The names of the rules given, in the order above."""
-        return [k for k in ("after_found", "returned", "food_gone", "quiet_for") if getattr(self, k) not in (None, False)]
+        names = ("after_found", "returned", "food_gone", "quiet_for")
+        return [k for k in names if getattr(self, k) not in (None, False)]
 
 
 ROBOT_FAULTS = ("complete", "motor", "radio", "sensors")
