@@ -108,7 +108,7 @@ class _Composer(Reader, Scanner, Parser, Composer, _CoreResolver):
                         location=_loc(self._filename, event.start_mark),
                     )
                 )
-            return super().compose_node(parent, index)  # type: ignore[return-value]
+            return super().compose_node(parent, index)  # type: ignore[return-value, unused-ignore]
         self._depth += 1
         if self._depth > MAX_DEPTH:
             event = self.peek_event()
@@ -119,7 +119,7 @@ class _Composer(Reader, Scanner, Parser, Composer, _CoreResolver):
                 )
             )
         try:
-            return super().compose_node(parent, index)  # type: ignore[return-value]
+            return super().compose_node(parent, index)  # type: ignore[return-value, unused-ignore]
         finally:
             self._depth -= 1
 
