@@ -3,7 +3,7 @@
 A long run shows a progress bar with an ETA on stderr when stderr is a terminal (never with
 ``--json``). SIGINT or SIGTERM stops the run between two steps: the worlds that had finished are
 printed as usual (with ``--json``: the usual document plus ``"interrupted": true``) and the exit
-code is 130 (DESIGN.md §10).
+code is 130 (docs/contracts.md).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The Python API for notebooks and scripts: ``swarmbt.load``, ``run``, ``series``, ``trace`` and ``open_results``.
 
-Each function mirrors a command (DESIGN.md §10, "Python API") and goes through the same code as it:
+Each function mirrors a command (docs/contracts.md, "Python API") and goes through the same code as it:
 :func:`run` calls :func:`swarmbt.sim.run_scenario` exactly as ``swarmbt run`` does, so a run here and
 the same run on the command line give the same numbers and the same ``state_digest``. ``set`` is a
 mapping of dotted keys to values, applied as ``--set`` overrides are, except that the values are

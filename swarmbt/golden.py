@@ -1,6 +1,6 @@
 """Golden digests: the state digests every supported machine must reproduce.
 
-``tests/golden/digests.json`` (DESIGN.md §10) lists entries ``{"scenario", "seed", "steps", "set",
+``tests/golden/digests.json`` (docs/contracts.md) lists entries ``{"scenario", "seed", "steps", "set",
 "state_digest"}``; ``swarmbt run SCENARIO --seed SEED --steps STEPS --set k=v… --json`` must give
 each ``state_digest`` on any supported machine. The file is written once by
 ``scripts/make_golden.py`` and checked by the test suite, on the machine's own CPU dispatch and with

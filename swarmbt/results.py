@@ -1,6 +1,6 @@
 """What a run reports: one :class:`RunResult` per world and a :class:`RunReport` per command.
 
-The JSON form is a contract (DESIGN.md §8): ``{"scenario", "runs": [{"seed", "found", "time_found",
+The JSON form is a contract (docs/contracts.md): ``{"scenario", "runs": [{"seed", "found", "time_found",
 "returned", "return_rate", "found_in_phase", "phases", "state_digest", ...}], "summary",
 "provenance"}``; ``provenance`` says what computed the runs (:mod:`swarmbt.provenance`).
 """

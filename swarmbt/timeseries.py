@@ -1,5 +1,5 @@
 """Per-step time series of a run: how many robots are in each phase and role, carrying, holding
-each signal, and how much food has come home (DESIGN.md §10, "Series").
+each signal, and how much food has come home (docs/contracts.md, "Series").
 
 Final numbers say *whether* a combination worked; a series says *when* it went wrong: the step
 the beacons stopped growing, the moment a flood reached half the swarm. :class:`SeriesRecorder`

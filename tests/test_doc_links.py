@@ -210,3 +210,28 @@ def test_every_scenario_the_readme_names_exists_and_validates(name: str) -> None
         result = CliRunner().invoke(app, ["validate", str(scenario)])
         assert result.exit_code == 0, result.output
         assert result.output.startswith("OK ")
+
+
+# -- the contracts live in the project ------------------------------------------------------------
+
+
+def _project_text_files() -> list[Path]:
+    folders = ("swarmbt", "behaviors", "cli", "tests", "benchmarks", "scripts", "docs", "scenarios")
+    found = [ROOT / "README.md"]
+    for folder in folders:
+        found += [p for p in (ROOT / folder).rglob("*") if p.suffix in {".py", ".md", ".yaml", ".js"}]
+    return found
+
+
+def test_no_file_cites_a_design_document_outside_the_project() -> None:
+    citing = [p.relative_to(ROOT) for p in _project_text_files() if b"DESIGN" + b".md" in p.read_bytes()]
+    assert not citing, f"cite docs/contracts.md instead, in {citing}"
+
+
+def test_the_contracts_page_names_every_command_the_cli_has() -> None:
+    contracts = (ROOT / "docs" / "contracts.md").read_text(encoding="utf-8")
+    result = CliRunner().invoke(app, ["--help"])
+    commands = re.findall(r"^│ (\w+)\s", result.output, re.M)
+    assert commands, result.output
+    missing = [c for c in commands if f"swarmbt {c}" not in contracts]
+    assert not missing, f"docs/contracts.md does not name: {missing}"

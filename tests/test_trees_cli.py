@@ -1,6 +1,6 @@
 """``swarmbt trees`` and ``swarmbt trees show``, and tree-parameter errors through the CLI's exit codes.
 
-The ``--json`` shape is the contract of DESIGN.md §10: ``{"trees": [{"name", "description",
+The ``--json`` shape is the contract of docs/contracts.md: ``{"trees": [{"name", "description",
 "signals", "roles", "params": {NAME: {"type", "default", "description"}}}]}``.
 """
 

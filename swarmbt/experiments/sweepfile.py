@@ -1,4 +1,4 @@
-"""Sweep files: scenarios × a grid of dotted scenario keys × seeds (DESIGN.md §8).
+"""Sweep files: scenarios × a grid of dotted scenario keys × seeds (docs/contracts.md).
 
 A sweep file names scenario files (paths relative to the sweep file), the seeds every grid point
 runs, an optional step cap and a grid::

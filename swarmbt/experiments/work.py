@@ -16,7 +16,7 @@ So :func:`batch_key` is the scenario without ``world.food.distance`` and ``world
 equal trees form a *group*, and a unit takes its worlds from one group. The worker builds the
 simulation from the first cell's scenario and gives each world the food centre of its own cell. A
 world's result is bit for bit the one it has when run alone, since every random number is keyed by
-the world's own seed and robots of different worlds never interact (DESIGN.md §2, §6); the tests
+the world's own seed and robots of different worlds never interact (docs/architecture.md); the tests
 in ``tests/experiments/test_pooling.py`` hold every stored column of a pooled sweep against worlds
 run one by one.
 

@@ -15,7 +15,7 @@ step as a :class:`FaultState`, and the simulation applies it from outside the ro
 * ``noise`` -- the range and bearing of every message heard carry Gaussian errors.
 
 No node, signal or switch rule reads fault state: a robot learns of a fault only through what it
-senses and hears (DESIGN.md §2), which is what makes this a test of the algorithms' robustness.
+senses and hears (docs/architecture.md), which is what makes this a test of the algorithms' robustness.
 
 Every draw is a function of (world seed, step, stream, robot), the streams keyed by the fault's
 position in the list (``faults/<i>/choose``, ``faults/<i>/hazard``): the same scenario and seed
