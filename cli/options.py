@@ -178,7 +178,10 @@ def _set_debug(ctx: typer.Context, value: bool) -> bool:
 
 ScenarioArg = Annotated[
     Path,
-    typer.Argument(help="Scenario YAML file.", show_default=False, metavar="SCENARIO"),
+    typer.Argument(
+        help="Scenario YAML file, or the name of a shipped scenario (swarmbt scenarios lists them).",
+        show_default=False, metavar="SCENARIO",
+    ),
 ]
 SetOpt = Annotated[
     list[str] | None,

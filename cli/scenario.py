@@ -9,7 +9,7 @@ from swarmbt.scenario.model import json_schema
 
 from . import output
 from .common import load
-from .options import DebugOpt, PhaseOpt, ScenarioArg, SetOpt
+from .options import DebugOpt, JsonOpt, PhaseOpt, ScenarioArg, SetOpt
 
 
 def validate(scenario: ScenarioArg, overrides: SetOpt = None, debug: DebugOpt = False) -> None:
@@ -63,3 +63,31 @@ def schema() -> None:
     Example: `swarmbt schema > swarmbt-scenario.schema.json`
     """
     output.print_json(json_schema())
+
+
+def scenarios(as_json: JsonOpt = False) -> None:
+    """List the scenarios that ship with swarmbt: each runs by its name from any folder.
+
+    `swarmbt run adaptive` runs the shipped adaptive scenario; a file of your own may say `extends:
+    paper` to build on the shipped include. A file of that name in the current folder wins over
+    a shipped one.
+
+    Example: `swarmbt scenarios --json`
+    """
+    from rich.table import Table
+
+    from swarmbt.scenario import shipped
+
+    items = shipped.shipped()
+    if as_json:
+        output.print_json({"scenarios": [
+            {"name": s.name, "kind": s.kind, "description": s.description, "path": str(s.path)} for s in items
+        ]})
+        return
+    table = Table(box=None, show_edge=False, pad_edge=False)
+    table.add_column("name", style="bold", no_wrap=True)
+    table.add_column("kind", no_wrap=True)
+    table.add_column("what it does")
+    for s in items:
+        table.add_row(s.name, s.kind, s.description)
+    output.out().print(table)

@@ -1,8 +1,10 @@
-"""The package installs as the ``swarmbt`` namespace only, and an editable install serves the
-repository's ``behaviors/`` and ``cli/`` folders (so edits there take effect at once)."""
+"""The package installs as the ``swarmbt`` namespace only, an editable install serves the
+repository's ``behaviors/`` and ``cli/`` folders (so edits there take effect at once), and a wheel
+installed elsewhere runs the shipped scenarios by name from any folder, with no network."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import zipfile
@@ -15,15 +17,23 @@ import swarmbt.cli
 from tests.shipped import ROOT
 
 
-@pytest.mark.slow
-def test_wheel_holds_only_the_swarmbt_namespace(tmp_path: Path) -> None:
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The project's wheel, built from this checkout with the test environment's setuptools (no
+    build isolation, so nothing is fetched)."""
+    out_dir = tmp_path_factory.mktemp("dist")
     out = subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp_path), str(ROOT)],
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "--no-index", "-q",
+         "-w", str(out_dir), str(ROOT)],
         capture_output=True, text=True, timeout=300,
     )
-    if out.returncode != 0:
-        pytest.skip(f"cannot build a wheel here: {out.stderr.strip()[-300:]}")
-    (wheel,) = tmp_path.glob("swarmbt-*.whl")
+    assert out.returncode == 0, out.stderr[-2000:]
+    (built,) = out_dir.glob("swarmbt-*.whl")
+    return built
+
+
+@pytest.mark.slow
+def test_wheel_holds_only_the_swarmbt_namespace(wheel: Path) -> None:
     names = zipfile.ZipFile(wheel).namelist()
     tops = {n.split("/")[0] for n in names}
     assert tops == {"swarmbt", f"{wheel.name.split('-')[0]}-{wheel.name.split('-')[1]}.dist-info"}
@@ -54,3 +64,50 @@ def test_an_edit_in_behaviors_takes_effect_in_a_new_process(tmp_path: Path) -> N
         assert out.stdout.strip() == "42", out.stderr
     finally:
         probe.unlink()
+
+
+def _installed_elsewhere(wheel: Path, where: Path) -> Path:
+    """A fresh virtual environment with ``wheel`` installed in it (not editable) and the test
+    environment's packages visible behind it; its Python."""
+    import sysconfig
+    import venv
+
+    venv.EnvBuilder(with_pip=False).create(where)
+    python = where / "bin" / "python"
+    site = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                          capture_output=True, text=True, check=True).stdout.strip()
+    # the dependencies come from the test environment: its site-packages, as a plain path (its own
+    # .pth files, among them the editable install of this checkout, are not read from there)
+    (Path(site) / "test_environment.pth").write_text(sysconfig.get_paths()["purelib"] + "\n", encoding="utf-8")
+    out = subprocess.run(
+        [sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index", "-q", str(wheel)],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    return python
+
+
+@pytest.mark.slow
+def test_an_installed_wheel_runs_shipped_scenarios_by_name_from_an_empty_folder(wheel: Path, tmp_path: Path) -> None:
+    python = _installed_elsewhere(wheel, tmp_path / "venv")
+    empty = tmp_path / "elsewhere"
+    empty.mkdir()
+    (empty / "mine.yaml").write_text(
+        "name: mine\nextends: paper\nphases:\n  initial: gradient\n  gradient: {tree: gradient}\n", encoding="utf-8"
+    )
+
+    def swarmbt(*args: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run([str(python), "-m", "swarmbt.cli.app", *args], cwd=empty, capture_output=True,
+                              text=True, timeout=300)
+
+    where = subprocess.run([str(python), "-c", "import swarmbt; print(swarmbt.__file__)"], cwd=empty,
+                           capture_output=True, text=True, check=True).stdout.strip()
+    assert Path(where).is_relative_to(tmp_path / "venv"), f"swarmbt imported from {where}, not the wheel"
+    shipped = swarmbt("run", "adaptive", "--steps", "20", "--json")
+    assert shipped.returncode == 0, shipped.stderr
+    assert json.loads(shipped.stdout)["scenario"] == "adaptive"
+    own = swarmbt("run", "mine.yaml", "--steps", "20", "--json")
+    assert own.returncode == 0, own.stderr
+    assert json.loads(own.stdout)["runs"][0]["steps_run"] == 20
+    listed = swarmbt("scenarios", "--json")
+    assert {"adaptive", "paper", "hoff2010-sweep"} <= {s["name"] for s in json.loads(listed.stdout)["scenarios"]}

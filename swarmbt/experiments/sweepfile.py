@@ -42,6 +42,7 @@ from typing import Annotated, Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from swarmbt.errors import KeyPath, Location, ScenarioError, ScenarioWarning
+from swarmbt.scenario import shipped
 from swarmbt.scenario.explain import ScenarioErrors, combine, explain_validation_error
 from swarmbt.scenario.loader import LoadedScenario, build_scenario, load_document, locate
 from swarmbt.scenario.model import Scenario
@@ -320,6 +321,8 @@ def load_sweep(
     ``series:`` says (``sweep --series-every K``); it does not change the cells or their hashes.
     Raises :class:`ScenarioError` with the file, line and column of the first problem found.
     """
+    if not Path(path).exists() and (packaged := shipped.find(str(path), ("sweep",))) is not None:
+        path = packaged  # a shipped sweep by name (hoff2010-sweep), when no such file exists
     data, positions = load_yaml_file(path)
     return sweep_from_document(data, positions, path=Path(path), seed_count=seed_count, steps=steps, only=only,
                                series_every=series_every)

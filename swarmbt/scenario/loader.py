@@ -3,7 +3,8 @@
 The pipeline, in order:
 
 1. read the file safely with positions (:mod:`swarmbt.scenario.yamlsafe`);
-2. follow ``extends:`` (a path relative to the extending file) through any chain of bases,
+2. follow ``extends:`` (a path relative to the extending file, or the name of a shipped scenario or
+   include such as ``paper`` when no such file exists: :mod:`swarmbt.scenario.shipped`) through any chain of bases,
    refusing cycles, and deep-merge: mappings merge key by key, everything else (lists, scalars)
    is replaced, and the extending file wins. Each value keeps the position of the file it came
    from, so an error in an inherited value points into the base file;
@@ -30,6 +31,7 @@ from typing import TYPE_CHECKING, Any
 from pydantic import ValidationError
 
 from swarmbt.errors import KeyPath, Location, ScenarioError
+from swarmbt.scenario import shipped
 from swarmbt.scenario.checks import LIBRARY_DIR, check_scenario
 from swarmbt.scenario.explain import ScenarioErrors, explain_validation_error
 from swarmbt.scenario.model import Scenario
@@ -181,6 +183,7 @@ def load_document(
     if text is None:
         if path is None:
             raise ValueError("load_document needs a path or text")
+        path = _existing_or_shipped(path)
         name = str(path)
         data, positions = load_yaml_file(path)
         here = Path(path).resolve()
@@ -195,6 +198,8 @@ def load_document(
     if target is None:
         return data, positions
     base_path = (directory / target).resolve()
+    if not base_path.is_file() and (packaged := shipped.find(target)) is not None:
+        base_path = packaged.resolve()  # a shipped name: only when no such file exists
     where: KeyPath = ("extends",)
     if base_path in chain:
         cycle = [*chain[chain.index(base_path) :], base_path]
@@ -215,6 +220,16 @@ def load_document(
         )
     base, base_positions = load_document(_display_path(base_path), _chain=chain)
     return merge_documents(base, base_positions, data, positions)
+
+
+def _existing_or_shipped(path: str | Path) -> Path:
+    """``path`` itself when it exists, else the shipped scenario of that name (``adaptive``), else
+    ``path`` (whose reading then fails with a clear message)."""
+    given = Path(path)
+    if given.exists():
+        return given
+    packaged = shipped.find(str(path))
+    return _display_path(packaged) if packaged is not None else given
 
 
 def _display_path(p: Path) -> Path:

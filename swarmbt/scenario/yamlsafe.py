@@ -472,7 +472,11 @@ def read_text(path: str | Path) -> str:
         # any name look close to any other
         close = did_you_mean(p.stem, siblings)
         hint = siblings[close] if close is not None else None
-        raise ScenarioError("no such file", location=Location(name), hint=hint)
+        if hint is None and len(p.parts) == 1:  # a bare name: perhaps a shipped scenario's
+            from swarmbt.scenario import shipped
+
+            hint = did_you_mean(p.stem, shipped.names())
+        raise ScenarioError("no such file, nor a shipped scenario of that name", location=Location(name), hint=hint)
     try:
         size = p.stat().st_size
         if size > MAX_FILE_BYTES:
