@@ -380,6 +380,8 @@ class ResultsStore:
         conn.row_factory = sqlite3.Row
         store = cls(conn, p)
         try:
+            if p.stat().st_size > 0:
+                store._check_integrity()
             store._prepare(create=create)
         except sqlite3.DatabaseError as exc:
             conn.close()
@@ -388,6 +390,27 @@ class ResultsStore:
             conn.close()
             raise
         return store
+
+    def _check_integrity(self) -> None:
+        """Refuse a damaged database: SQLite's own ``integrity_check`` over every page.
+
+        A page overwritten (a disk fault, a copy cut short) may otherwise surface much later as a
+        ``malformed`` error in the middle of a report, or not at all, with rows silently missing.
+        Reading and resuming both refuse such a file, so nothing is added to it; its intact rows can
+        be salvaged into a new file with ``sqlite3 DB .recover | sqlite3 NEW`` (docs/experiments.md).
+        """
+        try:
+            problems = [r[0] for r in self.conn.execute("PRAGMA integrity_check(20)")]
+        except sqlite3.DatabaseError as exc:
+            if "file is not a database" in str(exc) or "encrypted" in str(exc):
+                raise  # not a database at all: reported as such by open()
+            problems = [str(exc)]
+        if problems != ["ok"]:
+            shown = "; ".join(problems[:3]) + (f"; and {len(problems) - 3} more" if len(problems) > 3 else "")
+            raise ResultsError(
+                f"{self.path}: the results database is damaged (SQLite's integrity check: {shown}); "
+                f"salvage its intact rows with: sqlite3 {self.path} .recover | sqlite3 RECOVERED.sqlite"
+            )
 
     def _prepare(self, *, create: bool) -> None:
         c = self.conn
