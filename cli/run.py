@@ -138,7 +138,8 @@ def run(
                 )
             except RunInterrupted as exc:
                 interrupted = exc
-                report = RunReport(scenario=loaded.model.name, runs=exc.results, executor=executor.value)
+                report = RunReport(scenario=loaded.model.name, runs=exc.results, executor=executor.value,
+                                   identity=loaded.identity())
         _show(loaded, report, as_json=as_json, interrupted=interrupted is not None)
         if recorder is not None and series is not None and interrupted is None:
             written = recorder.write(series)

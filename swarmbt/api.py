@@ -18,14 +18,14 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 from swarmbt.errors import Location, ScenarioError
 from swarmbt.experiments.store import COLUMNS, ResultsStore, RunRow
 from swarmbt.results import RunReport
-from swarmbt.scenario.loader import LoadedScenario, build_scenario, load_document
+from swarmbt.scenario.loader import LoadedScenario, build_scenario, existing_or_shipped, load_document
 from swarmbt.scenario.model import Scenario
 from swarmbt.scenario.overrides import set_value
 from swarmbt.timeseries import SeriesRecorder, require_pandas
@@ -45,10 +45,12 @@ def load(path: str | Path, set: Overrides = None) -> LoadedScenario:
     scenario issues a :class:`~swarmbt.errors.ScenarioWarning` through :mod:`warnings`.
     """
     data, positions = load_document(path)
-    return _build(data, positions, Path(path), set)
+    return _build(data, positions, existing_or_shipped(path), set)
 
 
-def _build(data: dict[str, Any], positions: Any, path: Path | None, overrides: Overrides) -> LoadedScenario:
+def _build(
+    data: dict[str, Any], positions: Any, path: Path | None, overrides: Overrides, *, base: Mapping[str, Any] = {}
+) -> LoadedScenario:
     """Apply ``overrides`` to a merged document and validate it, as the loader does for ``--set``."""
     if overrides is None:
         overrides = {}
@@ -65,14 +67,15 @@ def _build(data: dict[str, Any], positions: Any, path: Path | None, overrides: O
         if any(not part for part in keys):
             raise ScenarioError(f"empty segment in key '{key}'", location=Location(source))
         set_value(data, positions, keys, copy.deepcopy(value), source=source, top_level=top_level)
-    return build_scenario(data, positions, path=path)
+    loaded = build_scenario(data, positions, path=path)
+    return replace(loaded, overrides={**base, **{str(k): v for k, v in overrides.items()}})
 
 
 def _scenario(source: Source, overrides: Overrides) -> LoadedScenario:
     if isinstance(source, LoadedScenario):
         if not overrides:
             return source
-        return _build(source.data, source.positions, source.path, overrides)
+        return _build(source.data, source.positions, source.path, overrides, base=source.overrides)
     if isinstance(source, str | Path):
         return load(source, overrides)
     raise TypeError(f"expected a scenario path or a loaded scenario, not {type(source).__name__}")

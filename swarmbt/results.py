@@ -81,6 +81,9 @@ class RunReport:
     scenario: str
     runs: list[RunResult] = field(default_factory=list)
     executor: str = "batched"
+    identity: dict[str, Any] = field(default_factory=dict)
+    """What ran: ``scenario_path``, ``scenario_hash`` and ``overrides``
+    (:meth:`~swarmbt.scenario.loader.LoadedScenario.identity`), placed after ``scenario``."""
 
     def summary(self) -> dict[str, Any]:
         found = [r for r in self.runs if r.found]
@@ -121,6 +124,7 @@ class RunReport:
     def to_json(self) -> dict[str, Any]:
         return {
             "scenario": self.scenario,
+            **self.identity,
             "runs": [r.to_json() for r in self.runs],
             "summary": self.summary(),
             "provenance": provenance(),

@@ -545,4 +545,4 @@ def run_scenario(
     results = run_seeds(scenario.model, scenario.trees, range(first, first + runs), executor=executor,
                         steps=steps, progress=progress, every=every, stop=stop, attach=attach,
                         neighbours=neighbours)
-    return RunReport(scenario=scenario.model.name, runs=results, executor=executor)
+    return RunReport(scenario=scenario.model.name, runs=results, executor=executor, identity=scenario.identity())

@@ -127,7 +127,7 @@ def test_run_json_has_the_provenance_beside_the_existing_keys() -> None:
     result = invoke("run", str(GRADIENT), "--runs", "1", "--steps", "3", "--json")
     assert result.exit_code == 0, result.output
     document = json.loads(result.stdout)
-    assert set(document) == {"scenario", "runs", "summary", "provenance"}
+    assert set(document) == {"scenario", "scenario_path", "scenario_hash", "overrides", "runs", "summary", "provenance"}
     check_installed(document["provenance"])
     assert document["provenance"] == provenance()
 

@@ -35,7 +35,7 @@ from swarmbt.scenario import shipped
 from swarmbt.scenario.checks import LIBRARY_DIR, check_scenario
 from swarmbt.scenario.explain import ScenarioErrors, explain_validation_error
 from swarmbt.scenario.model import Scenario
-from swarmbt.scenario.overrides import apply_overrides
+from swarmbt.scenario.overrides import apply_overrides, parse_override
 from swarmbt.scenario.yamlsafe import PositionMap, describe_kind, load_yaml_file, parse_yaml, read_text
 
 if TYPE_CHECKING:
@@ -74,6 +74,14 @@ class LoadedScenario:
     content_hash: str
     warnings: tuple[str, ...] = ()
     positions: PositionMap = field(default_factory=PositionMap, compare=False, repr=False)
+    overrides: dict[str, Any] = field(default_factory=dict, compare=False)
+    """The ``--set`` values applied, dotted key → parsed value, in the order given (``{}`` for none)."""
+
+    def identity(self) -> dict[str, Any]:
+        """What ran, for a saved result to say: ``scenario_path`` (null for text), ``scenario_hash``
+        (the results database's definition: :func:`content_hash`) and ``overrides``."""
+        return {"scenario_path": None if self.path is None else str(self.path),
+                "scenario_hash": self.content_hash, "overrides": dict(self.overrides)}
 
 
 def content_hash(data: dict[str, Any], library_trees: dict[str, Any] | None = None) -> str:
@@ -183,7 +191,7 @@ def load_document(
     if text is None:
         if path is None:
             raise ValueError("load_document needs a path or text")
-        path = _existing_or_shipped(path)
+        path = existing_or_shipped(path)
         name = str(path)
         data, positions = load_yaml_file(path)
         here = Path(path).resolve()
@@ -222,7 +230,7 @@ def load_document(
     return merge_documents(base, base_positions, data, positions)
 
 
-def _existing_or_shipped(path: str | Path) -> Path:
+def existing_or_shipped(path: str | Path) -> Path:
     """``path`` itself when it exists, else the shipped scenario of that name (``adaptive``), else
     ``path`` (whose reading then fails with a clear message)."""
     given = Path(path)
@@ -272,6 +280,7 @@ def build_scenario(
     data = copy.deepcopy(data)
     positions = positions.copy()
     apply_overrides(data, positions, overrides, top_level=_top_level_keys())
+    given = {".".join(o.keys): o.value for o in map(parse_override, overrides)}
     model = _validate(data, positions)
     try:
         result = check_scenario(model, data, positions, library_dir=library_dir)
@@ -287,6 +296,7 @@ def build_scenario(
         content_hash=content_hash(data, result.library_trees),
         warnings=result.warnings,
         positions=positions,
+        overrides=given,
     )
 
 
@@ -322,8 +332,9 @@ def load_scenario(
     :class:`ScenarioError` (possibly a :class:`~swarmbt.scenario.explain.ScenarioErrors` listing
     several) with file, line and column.
     """
+    path = existing_or_shipped(path)
     data, positions = load_document(path)
-    return build_scenario(data, positions, path=Path(path), overrides=overrides, library_dir=library_dir)
+    return build_scenario(data, positions, path=path, overrides=overrides, library_dir=library_dir)
 
 
 def load_scenario_text(

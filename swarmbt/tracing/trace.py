@@ -9,7 +9,7 @@ checked against the scenario before the first step, so a typo costs nothing.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from swarmbt.errors import Location, ScenarioError
@@ -61,10 +61,12 @@ class Trace:
     seed: int
     records: list[dict[str, Any]]
     result: RunResult
+    identity: dict[str, Any] = field(default_factory=dict)
+    """What ran: ``scenario_path``, ``scenario_hash`` and ``overrides``, as in ``run --json``."""
 
     def to_json(self) -> dict[str, Any]:
         """The ``trace --json`` document."""
-        return {"scenario": self.scenario, "seed": self.seed, "records": self.records}
+        return {"scenario": self.scenario, **self.identity, "seed": self.seed, "records": self.records}
 
 
 def vocabulary(sim: Simulation, recorder: TraceRecorder) -> Vocabulary:
@@ -100,4 +102,4 @@ def trace_scenario(loaded: LoadedScenario, robots: Sequence[int], *, seed: int |
                 kept.append(record)
             previous[i] = record["blackboard"]
         records = kept
-    return Trace(loaded.model.name, world_seed, records, sim.results()[0])
+    return Trace(loaded.model.name, world_seed, records, sim.results()[0], loaded.identity())
