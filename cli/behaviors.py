@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import Annotated, Any
 
+import typer
 from rich.table import Table
 from rich.text import Text
 
 from swarmbt.bt.node import REGISTRY
+from swarmbt.errors import Location, ScenarioError, did_you_mean
 
 from . import output
 from .options import DebugOpt, JsonOpt
@@ -39,14 +41,25 @@ def _params_text(params: list[dict[str, Any]], primary: str | None) -> Text:
     return text
 
 
-def behaviors(as_json: JsonOpt = False, debug: DebugOpt = False) -> None:
-    """List the behaviour nodes that trees can use.
+NameArg = Annotated[
+    str | None,
+    typer.Argument(help="One node's name: show only it (all of its documentation).", show_default=False,
+                   metavar="NAME"),
+]
+
+
+def behaviors(name: NameArg = None, as_json: JsonOpt = False, debug: DebugOpt = False) -> None:
+    """List the behaviour nodes that trees can use, or show one of them (NAME).
 
     For each node: its name, its kind (condition or action), its parameters with types and
-    defaults, and what it does.
+    defaults, and what it does. With NAME, that node alone, with its whole documentation; with
+    `--json`, its description as one JSON object.
 
-    Example: `swarmbt behaviors --json`
+    Example: `swarmbt behaviors --json`, `swarmbt behaviors move_along_force`
     """
+    if name is not None:
+        _show_one(name, as_json=as_json)
+        return
     described = describe_all()
     if as_json:
         output.print_json(described)
@@ -60,3 +73,20 @@ def behaviors(as_json: JsonOpt = False, debug: DebugOpt = False) -> None:
         params = _params_text(d["params"], d.get("primary"))
         table.add_row(Text(d["name"]), Text(d["kind"]), params, Text(d["doc"]))
     output.out().print(table)
+
+
+def _show_one(name: str, *, as_json: bool) -> None:
+    """One node: its JSON description, or a short page (name, kind, parameters, documentation)."""
+    if name not in REGISTRY:
+        raise ScenarioError(f"no behaviour node named '{name}'", location=Location("NAME"),
+                            hint=did_you_mean(name, REGISTRY.names()))
+    described = REGISTRY.get(name).describe()
+    if as_json:
+        output.print_json(described)
+        return
+    console = output.out()
+    console.print(Text.assemble((described["name"], "bold cyan"), f"  ({described['kind']})"), soft_wrap=True)
+    console.print(Text("parameters:", style="bold"))
+    console.print(_params_text(described["params"], described.get("primary")))
+    console.print(Text(""))
+    console.print(Text(described["doc"]), soft_wrap=True)
