@@ -8,10 +8,13 @@ A condition is about the robot a record is of, at that record's step::
     carrying is true                  any blackboard key equals a value (a number, true or false)
     node pick_up_food is SUCCESS      a node of the tree it ticked had this status
     node 'carry food home' is RUNNING names with spaces are quoted, as in a shell
+    node emit_flood is SUCCESS        a node type names every node of that type
+    node 'hears_role(role=beacon)' is FAILURE   a type with some of its parameters
 
 Conditions combine with ``not``, ``and`` and ``or`` (``and`` binds tighter; no parentheses, to keep
-it small). A node is named by its name as ``swarmbt tree`` draws it, or by its path in the trace
-(``sequence/selector/pick_up_food``); a name several nodes share matches any of them. Whatever is
+it small). A node is named by its name as ``swarmbt tree`` draws it, by its path in the trace
+(``sequence/selector/pick_up_food``), by its node type alone, or by its type with some of its
+parameters (:func:`node_matches`); a name several nodes share matches any of them. Whatever is
 wrong -- an unknown key, role, phase, node or status, a missing word -- is one
 :class:`WhenError` (bad input: exit code 2), raised before the simulation runs.
 """
@@ -138,9 +141,10 @@ class _Parser:
         return lambda r, p: r["blackboard"][key] == value
 
     def _node(self, name: str) -> Test:
-        if name not in self.words.nodes:
+        if not any(node_matches(name, n, n) for n in self.words.nodes):
+            shown = sorted({*self.words.nodes, *(_call(n)[0] for n in self.words.nodes)} - {""})
             raise _error(f"no node of this scenario's trees is named '{name}' (quote a name with spaces)",
-                         did_you_mean(name, self.words.nodes))
+                         did_you_mean(name, shown))
         verb = self._next(f"'is' after 'node {name}'")
         if verb != "is":
             raise _error(f"expected 'is' after 'node {name}', got '{verb}'")
@@ -149,9 +153,43 @@ class _Parser:
             raise _error(f"'{status}' is not a status (one of {', '.join(STATUSES)})", did_you_mean(status, STATUSES))
 
         def test(r: Record, p: Mapping[str, Any]) -> bool:
-            return any(n["status"] == status and name in (n["name"], n["path"]) for n in r["tree"])
+            return any(n["status"] == status and node_matches(name, n["name"], n["path"]) for n in r["tree"])
 
         return test
+
+
+def _call(text: str) -> tuple[str, dict[str, str]]:
+    """``emit_flood(signal=found)`` as ``("emit_flood", {"signal": "found"})``; a name without
+    parameters as ``(name, {})``; ``("", {})`` for text that is neither (a label with spaces)."""
+    kind, paren, rest = text.partition("(")
+    if not kind.isidentifier():
+        return "", {}
+    if not paren:
+        return kind, {}
+    if not rest.endswith(")"):
+        return "", {}
+    params: dict[str, str] = {}
+    for part in rest[:-1].split(","):
+        key, eq, value = part.partition("=")
+        if not eq:
+            return "", {}
+        params[key.strip()] = value.strip()
+    return kind, params
+
+
+def node_matches(pattern: str, name: str, path: str) -> bool:
+    """Whether ``--when``'s node ``pattern`` names the node drawn as ``name`` at ``path``.
+
+    A node is named by its whole name (``emit_flood(signal=found)``, or a label such as ``carry
+    food home``), by its path, by its node type alone (``emit_flood``: every node of that type), or
+    by its type with some of its parameters (``hears_role(role=beacon)`` names
+    ``hears_role(role=beacon, at_least=5)`` too).
+    """
+    if pattern in (name, path):
+        return True
+    want_kind, want = _call(pattern)
+    kind, params = _call(name)
+    return bool(want_kind) and want_kind == kind and all(params.get(k) == v for k, v in want.items())
 
 
 def _value(word: str) -> Any:
