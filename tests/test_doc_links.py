@@ -235,3 +235,37 @@ def test_the_contracts_page_names_every_command_the_cli_has() -> None:
     assert commands, result.output
     missing = [c for c in commands if f"swarmbt {c}" not in contracts]
     assert not missing, f"docs/contracts.md does not name: {missing}"
+
+
+# -- the defaults the scenario format page quotes are the model's -----------------------------------
+
+SECTION = re.compile(r"^### `(world|swarm|stop)`\n(.*?)(?=^#)", re.S | re.M)
+ROW = re.compile(r"^\| `([\w.]+)` \| [^|]* \| `([^`]+)` \|", re.M)
+
+
+def _quoted_defaults() -> list[tuple[str, str, str]]:
+    page = (ROOT / "docs" / "scenario-format.md").read_text(encoding="utf-8")
+    return [(section, key, default) for section, body in SECTION.findall(page) for key, default in ROW.findall(body)]
+
+
+def test_every_default_the_scenario_format_page_quotes_is_the_models() -> None:
+    import math
+
+    import yaml
+
+    from swarmbt.scenario.model import StopSpec, SwarmSpec, WorldSpec
+
+    models = {"world": WorldSpec(), "swarm": SwarmSpec(), "stop": StopSpec()}
+    quoted = _quoted_defaults()
+    assert len(quoted) >= 15, "the page's key tables were not found"
+    for section, key, default in quoted:
+        value: object = models[section]
+        for part in key.split("."):
+            assert hasattr(value, part), f"docs/scenario-format.md quotes {section}.{key}, which the model lacks"
+            value = getattr(value, part)
+        shown = {"π/4": math.pi / 4}.get(default)
+        if shown is None:
+            shown = yaml.safe_load(default)
+        if isinstance(value, tuple):
+            value = list(value)
+        assert shown == value, f"docs/scenario-format.md: {section}.{key} defaults to {default}; the model: {value!r}"

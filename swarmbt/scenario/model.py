@@ -3,8 +3,8 @@
 These models are the single definition of what a scenario file may contain: the loader validates
 against them, ``swarmbt schema`` prints their JSON Schema, and the simulation reads them. Every model
 forbids unknown keys and non-finite numbers, and runs in strict mode so that ``robots: "20"`` is an
-error rather than a silent conversion. Defaults are documented in ``docs/defaults.md`` with the
-reason for each; the numbers here must match that page.
+error rather than a silent conversion. Defaults are listed in ``docs/scenario-format.md`` (the
+reasons in ``docs/calibration.md``); the numbers here must match that page (a test checks).
 """
 
 from __future__ import annotations
@@ -259,7 +259,7 @@ class SwarmSpec(_Model):
     """The robots: how many, their bodies, motors and radios, and where they start."""
 
     robots: Annotated[int, Field(ge=1, le=10_000, description="robots per world")] = 20
-    comm_range: Annotated[float, Field(gt=0, le=1000, description="radio range, metres")] = 1.0
+    comm_range: Annotated[float, Field(gt=0, le=1000, description="radio range, metres")] = 1.5
     body_radius: Annotated[float, Field(gt=0, le=10, description="body radius, metres")] = 0.035
     max_speed: Annotated[float, Field(gt=0, le=10, description="top forward speed, metres per step")] = 0.05
     max_turn: Annotated[

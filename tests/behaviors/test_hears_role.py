@@ -11,10 +11,13 @@ from swarmbt.testing import NodeHarness, assert_rows_independent
 
 WALKER, BEACON = 0, 1
 
+ONE_METRE = {"comm_range": 1.0}
+"""The radio range the distances below are chosen for."""
+
 
 def ring(k_beacons: int, params: object, others: int = 6) -> NodeHarness:
     """Robot 0 at the origin, ``others`` robots 0.5 m around it; the first ``k_beacons`` are beacons."""
-    h = NodeHarness("hears_role", params, robots=others + 1)
+    h = NodeHarness("hears_role", params, robots=others + 1, hardware=ONE_METRE)
     angles = np.linspace(0, 2 * np.pi, others, endpoint=False)
     h.place([(0.0, 0.0, 0.0)] + [(0.5 * np.cos(a), 0.5 * np.sin(a), 0.0) for a in angles])
     roles = [WALKER] + [BEACON if i < k_beacons else WALKER for i in range(others)]
@@ -37,7 +40,7 @@ def test_beacon_becomes_walker_threshold_more_than_four(k: int) -> None:
 
 
 def test_only_heard_senders_count() -> None:
-    h = NodeHarness("hears_role", {"role": "beacon", "at_least": 2}, robots=4)
+    h = NodeHarness("hears_role", {"role": "beacon", "at_least": 2}, robots=4, hardware=ONE_METRE)
     # robot 3 is a beacon but 1.5 m away: out of radio range (1 m)
     h.place([(0, 0, 0), (0.4, 0, 0), (0, 0.4, 0), (1.5, 0, 0)])
     h.set("role", [WALKER, BEACON, WALKER, BEACON])
@@ -49,7 +52,7 @@ def test_only_heard_senders_count() -> None:
 
 
 def test_counts_what_neighbours_broadcast_and_never_itself() -> None:
-    h = NodeHarness("hears_role", {"role": "beacon", "at_least": 1}, robots=2)
+    h = NodeHarness("hears_role", {"role": "beacon", "at_least": 1}, robots=2, hardware=ONE_METRE)
     h.place([(0, 0, 0), (0.3, 0, 0)])
     h.set("role", [BEACON, WALKER])
     # robot 0 is a beacon but hears only robot 1, a walker; it never counts itself
@@ -86,7 +89,8 @@ def test_unknown_role_rejected() -> None:
 
 
 def test_rows_independent() -> None:
-    h = NodeHarness("hears_role", {"role": "beacon", "at_least": 1, "at_most": 2}, robots=6, worlds=2)
+    h = NodeHarness("hears_role", {"role": "beacon", "at_least": 1, "at_most": 2}, robots=6, worlds=2,
+                    hardware=ONE_METRE)
     rng = np.random.default_rng(3)
     h.place(np.column_stack([rng.uniform(-0.8, 0.8, (12, 2)), rng.uniform(-3, 3, 12)]))
     h.set("role", rng.integers(0, 2, 12))

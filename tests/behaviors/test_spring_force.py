@@ -11,9 +11,12 @@ from swarmbt.testing import NodeHarness, assert_rows_independent
 
 PAPERISH = {"a": 1.0, "b": 0.5}  # rest length (b/a)·r_c = 0.5 m with r_c = 1 m
 
+ONE_METRE = {"comm_range": 1.0}
+"""The radio range the distances below are chosen for."""
+
 
 def pair(distance: float, bearing: float = 0.0, params: object = PAPERISH) -> NodeHarness:
-    h = NodeHarness("spring_force", params, robots=2)
+    h = NodeHarness("spring_force", params, robots=2, hardware=ONE_METRE)
     h.place([(0.0, 0.0, 0.0), (distance * np.cos(bearing), distance * np.sin(bearing), 0.0)])
     return h
 
@@ -39,7 +42,7 @@ def test_close_neighbour_pushes_far_neighbour_pulls() -> None:
 
 
 def test_expressed_in_the_robots_own_frame() -> None:
-    h = NodeHarness("spring_force", PAPERISH, robots=2)
+    h = NodeHarness("spring_force", PAPERISH, robots=2, hardware=ONE_METRE)
     h.place([(0.0, 0.0, np.pi / 2), (0.0, 0.8, 0.0)])  # robot 0 faces north, neighbour 0.8 m north
     h.tick(rows=[0])
     assert h.bb["force_x"][0] == pytest.approx(0.3)
@@ -51,7 +54,7 @@ def test_matches_the_formula_for_hand_placed_neighbours() -> None:
     xy = rng.uniform(-0.7, 0.7, (6, 2))
     heading = rng.uniform(-np.pi, np.pi, 6)
     a, b, rc = 0.8, 0.3, 1.0
-    h = NodeHarness("spring_force", {"a": a, "b": b}, robots=6)
+    h = NodeHarness("spring_force", {"a": a, "b": b}, robots=6, hardware=ONE_METRE)
     h.place(np.column_stack([xy, heading]))
     h.tick()
     for i in range(6):
@@ -67,7 +70,7 @@ def test_matches_the_formula_for_hand_placed_neighbours() -> None:
 
 
 def test_symmetric_neighbours_cancel_and_unheard_ones_do_not_count() -> None:
-    h = NodeHarness("spring_force", PAPERISH, robots=4)
+    h = NodeHarness("spring_force", PAPERISH, robots=4, hardware=ONE_METRE)
     h.place([(0, 0, 0), (0.3, 0, 0), (-0.3, 0, 0), (0, 1.5, 0)])  # robot 3 is out of range
     h.tick(rows=[0])
     assert (h.bb["force_x"][0], h.bb["force_y"][0]) == pytest.approx((0.0, 0.0), abs=1e-12)
@@ -77,7 +80,7 @@ def test_symmetric_neighbours_cancel_and_unheard_ones_do_not_count() -> None:
 
 
 def test_roles_restrict_which_senders_count() -> None:
-    h = NodeHarness("spring_force", {**PAPERISH, "roles": ["beacon"]}, robots=3)
+    h = NodeHarness("spring_force", {**PAPERISH, "roles": ["beacon"]}, robots=3, hardware=ONE_METRE)
     h.place([(0, 0, 0), (0.2, 0, 0), (0, 0.8, 0)])
     h.set("role", [0, 0, 1])  # only robot 2 (to the left, 0.8 m) is a beacon
     h.tick(rows=[0])
@@ -107,7 +110,7 @@ def test_unknown_role_in_list_rejected_at_its_index() -> None:
 
 def test_rows_independent() -> None:
     rng = np.random.default_rng(9)
-    h = NodeHarness("spring_force", {"a": 1.2, "b": 0.4}, robots=7, worlds=2)
+    h = NodeHarness("spring_force", {"a": 1.2, "b": 0.4}, robots=7, worlds=2, hardware=ONE_METRE)
     h.place(np.column_stack([rng.uniform(-0.6, 0.6, (14, 2)), rng.uniform(-3, 3, 14)]))
     h.unlink(3, 5)
     assert_rows_independent(h)
