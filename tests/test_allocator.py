@@ -27,5 +27,54 @@ def test_applied_once_with_glibc_unless_the_environment_sets_a_tunable() -> None
     assert _child({**env, "MALLOC_ARENA_MAX": "2"}) == ["False", "False"]
 
 
-def test_the_answer_is_kept() -> None:
-    assert allocator.keep_freed_memory() is allocator.keep_freed_memory()
+class _Mallopt:
+    """A ``mallopt`` that records its calls and accepts or refuses every setting (and, as a ctypes
+    function does, takes ``argtypes`` and ``restype``)."""
+
+    def __init__(self, accepts: bool) -> None:
+        self.calls: list[tuple[int, int]] = []
+        self.accepts = accepts
+        self.argtypes: object = None
+        self.restype: object = None
+
+    def __call__(self, param: int, value: int) -> int:
+        self.calls.append((param, value))
+        return 1 if self.accepts else 0
+
+
+class _FakeLibc:
+    """Stands in for ``ctypes.CDLL``: the C library it opens has only :class:`_Mallopt`."""
+
+    def __init__(self, accepts: bool) -> None:
+        self.mallopt = _Mallopt(accepts)
+
+    @property
+    def calls(self) -> list[tuple[int, int]]:
+        return self.mallopt.calls
+
+    def __call__(self, _name: object) -> _FakeLibc:
+        return self
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the settings are tried on Linux only")
+@pytest.mark.parametrize("accepts", [True, False])
+def test_the_settings_are_asked_for_once_and_the_answer_kept(monkeypatch: pytest.MonkeyPatch, accepts: bool) -> None:
+    libc = _FakeLibc(accepts)
+    monkeypatch.setattr(allocator.ctypes, "CDLL", libc)
+    monkeypatch.setattr(allocator, "_applied", None)
+    for name in [k for k in os.environ if k.startswith("MALLOC_")]:
+        monkeypatch.delenv(name)
+    assert allocator.keep_freed_memory() is accepts
+    first = list(libc.calls)
+    assert allocator.keep_freed_memory() is accepts
+    assert libc.calls == first, "asked again"
+    assert first == (list(allocator.SETTINGS) if accepts else [allocator.SETTINGS[0]])
+
+
+def test_a_tunable_in_the_environment_leaves_the_allocator_alone(monkeypatch: pytest.MonkeyPatch) -> None:
+    libc = _FakeLibc(True)
+    monkeypatch.setattr(allocator.ctypes, "CDLL", libc)
+    monkeypatch.setattr(allocator, "_applied", None)
+    monkeypatch.setenv("MALLOC_ARENA_MAX", "2")
+    assert allocator.keep_freed_memory() is False
+    assert libc.calls == []

@@ -11,8 +11,8 @@ from swarmbt.scenario.loader import load_scenario
 from swarmbt.sim import run_seeds
 from tests.shipped import scenario_files
 
-# the fast tier runs the paper's four scenarios; the gallery's combinations run in the slow tier
-# (tests/test_doc_links.py validates them in the fast one)
+# every shipped scenario runs in the slow tier (the fast one only loads them: tests/test_doc_links.py
+# validates each, and the paper's four are checked for their phase names below)
 _RUNS = [pytest.param(p, marks=pytest.mark.slow) if p.parent.name == "gallery" else p for p in scenario_files()]
 
 
