@@ -17,6 +17,7 @@ from typer.testing import CliRunner
 from swarmbt.cli.app import app
 from swarmbt.scenario.loader import load_scenario
 from swarmbt.scenario.model import json_schema
+from swarmbt.scenario.yamlsafe import load_yaml_file
 from tests.shipped import scenario_files
 
 jsonschema = pytest.importorskip(
@@ -52,6 +53,31 @@ def test_valid_scenarios_validate(validator: Any, path: Path) -> None:
     data = load_scenario(path).data  # the merged document, extends applied
     errors = sorted(validator.iter_errors(data), key=str)
     assert not errors, [e.message for e in errors]
+
+
+def _scenario_or_include(path: Path) -> bool:
+    """Whether a shipped YAML file is a scenario or an include (not a sweep file)."""
+    keys = set(load_yaml_file(path)[0])
+    return "scenarios" not in keys or "phases" in keys
+
+
+SHIPPED_FILES = sorted(p for p in (Path(__file__).parent.parent / "scenarios").rglob("*.yaml") if _scenario_or_include(p))
+
+
+@pytest.mark.parametrize("path", SHIPPED_FILES, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_every_shipped_file_as_it_is_on_disk_validates(validator: Any, path: Path) -> None:
+    """What an editor sees: each file alone, before its extends chain is merged (includes too)."""
+    errors = sorted(validator.iter_errors(load_yaml_file(path)[0]), key=str)
+    assert not errors, [f"{list(e.path)}: {e.message}" for e in errors]
+
+
+def test_a_named_scenario_that_extends_nothing_needs_its_phases(validator: Any) -> None:
+    data = copy.deepcopy(load_scenario(TINY).data)
+    del data["phases"]
+    assert not validator.is_valid(data)
+    assert validator.is_valid({**data, "extends": "paper"})
+    del data["name"]
+    assert validator.is_valid(data), "a fragment without a name is what an include is"
 
 
 def _broken(change: str) -> dict[str, Any]:
@@ -97,7 +123,6 @@ def _broken(change: str) -> dict[str, Any]:
         "unknown nested key",
         "text for a number",
         "zero comm range",
-        "missing name",
         "missing phases",
         "phase without tree",
         "switch rule without to",

@@ -633,4 +633,17 @@ def json_schema() -> dict[str, Any]:
     schema = Scenario.model_json_schema(by_alias=True)
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "swarmbt scenario"
+    # An editor checks a file on its own, but only the document merged from its `extends` chain
+    # must be whole: a file that extends another need not repeat `name` or `phases`, and an include
+    # (scenarios/include/paper.yaml), which has no name, is a fragment of one. So a file needs
+    # `phases` only when it names a scenario and extends nothing; `swarmbt validate` checks the
+    # merged document.
+    schema.pop("required", None)
+    schema["if"] = {"required": ["name"], "not": {"required": ["extends"]}}
+    schema["then"] = {"required": ["phases"]}
+    schema["description"] = (
+        "A swarmbt scenario file. A file with a name and no `extends` needs `phases`; a file that "
+        "extends another, or a fragment without a name, need not repeat them (swarmbt validate "
+        "checks the merged document)."
+    )
     return schema
