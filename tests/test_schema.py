@@ -61,7 +61,8 @@ def _scenario_or_include(path: Path) -> bool:
     return "scenarios" not in keys or "phases" in keys
 
 
-SHIPPED_FILES = sorted(p for p in (Path(__file__).parent.parent / "scenarios").rglob("*.yaml") if _scenario_or_include(p))
+SHIPPED_FILES = sorted(p for p in (Path(__file__).parent.parent / "scenarios").rglob("*.yaml")
+                       if _scenario_or_include(p))
 
 
 @pytest.mark.parametrize("path", SHIPPED_FILES, ids=lambda p: f"{p.parent.name}/{p.stem}")
