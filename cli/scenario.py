@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
+import typer
 from rich.text import Text
 
 from swarmbt.errors import ScenarioError, did_you_mean
@@ -12,14 +16,22 @@ from .common import load
 from .options import DebugOpt, JsonOpt, PhaseOpt, ScenarioArg, SetOpt
 
 
-def validate(scenario: ScenarioArg, overrides: SetOpt = None, debug: DebugOpt = False) -> None:
+def validate(
+    scenario: ScenarioArg, overrides: SetOpt = None, as_json: JsonOpt = False, debug: DebugOpt = False
+) -> None:
     """Load and check SCENARIO without running it.
 
-    Checks the format, extends, overrides, phases, signals and every phase's tree. Prints OK and
-    any warnings (unreachable phases); exits with 2 on an error, naming the file, line and column.
+    Checks the format, extends, overrides, phases, signals, faults and every phase's tree in one
+    pass, and reports every mistake it finds, each once. Prints OK and any warnings (unreachable
+    phases); exits with 2 on an error, naming the file, line and column. With `--json`, one
+    document: `{"ok", "scenario", "errors": [{"file", "line", "column", "path", "message", "hint"}],
+    "warnings": [...]}` (exit 2 when there are errors).
 
     Example: `swarmbt validate scenarios/adaptive.yaml --set swarm.robots=40`
     """
+    if as_json:
+        _validate_json(scenario, overrides)
+        return
     loaded = load(scenario, overrides)
     model = loaded.model
     phases = model.phases.phases
@@ -31,6 +43,32 @@ def validate(scenario: ScenarioArg, overrides: SetOpt = None, debug: DebugOpt = 
         f"content hash {loaded.content_hash[:12]}",
     )
     output.out().print(line, soft_wrap=True)
+
+
+def _validate_json(scenario: Path, overrides: list[str] | None) -> None:
+    """``validate --json``: the errors (or none) and warnings as one document on stdout."""
+    import warnings as _warnings
+
+    from swarmbt.errors import ScenarioWarning
+    from swarmbt.scenario.explain import ScenarioErrors
+    from swarmbt.scenario.loader import load_scenario
+
+    document: dict[str, Any] = {"ok": True, "scenario": str(scenario), "errors": [], "warnings": []}
+    try:
+        with _warnings.catch_warnings():
+            _warnings.simplefilter("ignore", ScenarioWarning)
+            loaded = load_scenario(scenario, list(overrides or ()))
+    except ScenarioError as exc:
+        found = list(exc.errors) if isinstance(exc, ScenarioErrors) else [exc]
+        document["ok"] = False
+        document["errors"] = [e.to_json() for e in found]
+        if isinstance(exc, ScenarioErrors) and exc.omitted:
+            document["omitted"] = exc.omitted
+        output.print_json(document)
+        raise typer.Exit(2) from None
+    document["warnings"] = list(loaded.warnings)
+    document["content_hash"] = loaded.content_hash
+    output.print_json(document)
 
 
 def tree(

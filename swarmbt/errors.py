@@ -10,6 +10,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 KeyPath = tuple[str | int, ...]
 
@@ -82,6 +83,12 @@ class ScenarioError(SwarmBTError):
         if self.hint:
             text += f" (did you mean '{self.hint}'?)" if " " not in self.hint else f" ({self.hint})"
         return text
+
+    def to_json(self) -> dict[str, Any]:
+        """The error as a record (``validate --json``): file, line, column, key path, message, hint."""
+        return {"file": self.location.file, "line": self.location.line, "column": self.location.column,
+                "path": format_key_path(self.path) if self.path else None, "message": self.message,
+                "hint": self.hint}
 
     def at(self, *prefix: str | int) -> ScenarioError:
         """The same error with ``prefix`` prepended to its key path (used by nested validators)."""

@@ -108,7 +108,7 @@ def test_schema_prints_the_json_schema() -> None:
     schema = json.loads(result.stdout)
     assert schema["$schema"].startswith("https://json-schema.org/")
     assert {"name", "phases", "swarm", "signals", "trees"} <= set(schema["properties"])
-    assert "phases" in schema["required"]
+    assert schema["then"] == {"required": ["phases"]}  # a named file that extends nothing
 
 
 def test_behaviors_json_lists_the_registry() -> None:

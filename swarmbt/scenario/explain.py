@@ -46,12 +46,18 @@ class ScenarioErrors(ScenarioError):
 
 
 def combine(errors: Sequence[ScenarioError]) -> ScenarioError:
-    """One error as itself; several as a :class:`ScenarioErrors` (the first ``MAX_REPORTED``)."""
+    """One error as itself; several as a :class:`ScenarioErrors` (the first ``MAX_REPORTED``), each
+    error once however often it was found."""
     if not errors:
         raise ValueError("combine() needs at least one error")
     flat: list[ScenarioError] = []
+    seen: set[tuple[Any, ...]] = set()
     for e in errors:
-        flat.extend(e.errors if isinstance(e, ScenarioErrors) else [e])
+        for one in e.errors if isinstance(e, ScenarioErrors) else [e]:
+            key = (one.path, one.message, one.hint, str(one.location.render()))
+            if key not in seen:  # a tree parsed for two phases reports its mistake once
+                seen.add(key)
+                flat.append(one)
     if len(flat) == 1:
         return flat[0]
     shown = tuple(flat[:MAX_REPORTED])

@@ -33,7 +33,7 @@ from pydantic import ValidationError
 from swarmbt.errors import KeyPath, Location, ScenarioError
 from swarmbt.scenario import shipped
 from swarmbt.scenario.checks import LIBRARY_DIR, check_scenario
-from swarmbt.scenario.explain import ScenarioErrors, explain_validation_error
+from swarmbt.scenario.explain import ScenarioErrors, combine, explain_validation_error
 from swarmbt.scenario.model import Scenario
 from swarmbt.scenario.overrides import apply_overrides, parse_override
 from swarmbt.scenario.yamlsafe import PositionMap, describe_kind, load_yaml_file, parse_yaml, read_text
@@ -281,7 +281,10 @@ def build_scenario(
     positions = positions.copy()
     apply_overrides(data, positions, overrides, top_level=_top_level_keys())
     given = {".".join(o.keys): o.value for o in map(parse_override, overrides)}
-    model = _validate(data, positions)
+    try:
+        model = _validate(data, positions)
+    except ScenarioError as exc:
+        raise _with_later_stages(exc, data, positions, library_dir) from None
     try:
         result = check_scenario(model, data, positions, library_dir=library_dir)
     except ScenarioError as exc:
@@ -298,6 +301,75 @@ def build_scenario(
         positions=positions,
         overrides=given,
     )
+
+
+MAX_REPAIRS = 4
+"""Rounds of setting aside bad values before the later checks are given up (:func:`_with_later_stages`)."""
+
+
+def _with_later_stages(
+    first: ScenarioError, data: dict[str, Any], positions: PositionMap, library_dir: Path | None
+) -> ScenarioError:
+    """``first`` (the format's errors) together with what the later checks find, so that one
+    ``validate`` reports every mistake it can, each once, rather than one stage at a time.
+
+    The later checks need a valid model, so the values the format refused are set aside: an
+    unknown key is dropped, and a bad value that is not a mapping (a number out of range, a word
+    where a number belongs) is dropped so that its default stands in. Errors that setting aside
+    would hide or invent -- a missing key, a bad mapping -- stop there, and the format's errors are
+    reported alone. The set-aside document is only ever used to look for more errors.
+    """
+    errors = list(_flat(first))
+    repaired = copy.deepcopy(data)
+    dropped: list[KeyPath] = []
+    current = errors
+    model: Scenario | None = None
+    for _ in range(MAX_REPAIRS):
+        if not all(_set_aside(repaired, e, dropped) for e in current):
+            return combine(errors)
+        try:
+            model = _validate(repaired, positions)
+            break
+        except ScenarioError as again:  # checks that run only once every field is valid
+            current = [e for e in _flat(again) if not _under(e.path, dropped)]
+            errors += current
+    if model is None:
+        return combine(errors)
+    try:
+        check_scenario(model, repaired, positions.copy(), library_dir=library_dir)
+    except ScenarioError as exc:
+        errors += [e for e in _flat(locate(exc, positions)) if not _under(e.path, dropped)]
+    return combine(errors)
+
+
+def _flat(error: ScenarioError) -> list[ScenarioError]:
+    return list(error.errors) if isinstance(error, ScenarioErrors) else [error]
+
+
+def _under(path: KeyPath, prefixes: Sequence[KeyPath]) -> bool:
+    return any(path[: len(p)] == p for p in prefixes)
+
+
+def _set_aside(doc: dict[str, Any], error: ScenarioError, dropped: list[KeyPath]) -> bool:
+    """Drop the value ``error`` is about from ``doc``, when that is safe (see :func:`_with_later_stages`)."""
+    path = error.path
+    if not path or error.message.startswith("missing required key"):
+        return False
+    parent: Any = doc
+    for key in path[:-1]:
+        in_mapping = isinstance(parent, dict) and key in parent
+        in_list = isinstance(parent, list) and isinstance(key, int) and 0 <= key < len(parent)
+        if not (in_mapping or in_list):
+            return False
+        parent = parent[key]
+    leaf = path[-1]
+    if not isinstance(parent, dict) or leaf not in parent:
+        return False
+    if isinstance(parent[leaf], dict) and not error.message.startswith("unknown key"):
+        return False
+    del parent[leaf]
+    dropped.append(path)
+    return True
 
 
 def _canonical_tree_settings(
