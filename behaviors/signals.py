@@ -1,4 +1,5 @@
-"""Signals as conditions and actions: a robot's own gradient value, what it hears, raising a flood.
+"""Signals as conditions and actions: a robot's own gradient value, what it hears, raising and
+lowering a flood.
 
 Gradients and floods are updated by the world before the trees tick (docs/architecture.md, step
 "signals"); these nodes only read the result, or raise a flood that the world then spreads one hop
@@ -12,8 +13,9 @@ import numpy as np
 from pydantic import Field
 
 from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, TickContext, read_rows
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext, read_rows
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
+from swarmbt.world.signals import EPOCHS, flood_version_keys
 
 from ._util import constant, require_signal, verdict
 
@@ -128,5 +130,53 @@ class EmitFlood(Node):
         require_signal(world, self.params.signal, "signal", ("flood",))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        ctx.bb[self.params.signal][idx] = True
+        name = self.params.signal
+        if f"{name}.age" in ctx.bb:  # a flood that can be lowered: a raise is a new version
+            raised = ctx.bb[name]
+            was = raised[idx]
+            age = ctx.bb[f"{name}.age"]
+            age[idx] = np.where(was, age[idx], 0)
+        ctx.bb[name][idx] = True
+        return constant(status.SUCCESS, len(idx))
+
+
+@register
+class LowerFlood(Node):
+    """Lower flood ``signal`` on this robot; always SUCCESS.
+
+    A lowered flood crosses the swarm one hop per step, as a raise does, and every robot that
+    takes it holds the flood lowered (``{flood: F}`` turns false, ``signal_nonzero`` fails) until a
+    later ``emit_flood`` raises it again. Lowering a flood the robot holds lowered changes nothing.
+
+    A flood that some tree lowers keeps a version on each robot -- an epoch (0-7), the raised bit
+    and the age of the version (0-63 steps, held at 63), 10 bits in a message -- and the newest
+    version wins: among versions made in the last 63 steps the youngest (of two made at the same
+    step, the lowered one), and among older ones the count up to 7 raises and lowers ahead
+    (docs/trees.md, "Floods that can be lowered"). So a robot that still holds the old raised copy
+    never raises a lowered flood again. Declares ``<signal>.epoch``, ``<signal>.age`` and
+    ``<signal>.heals``; floods that no tree lowers keep today's one bit.
+    """
+
+    name = "lower_flood"
+    kind = "action"
+    primary = "signal"
+
+    class Params(NodeParams):
+        signal: str = Field(description="a flood declared under signals:")
+
+    params: Params
+
+    def setup(self, world: WorldInfo) -> None:
+        require_signal(world, self.params.signal, "signal", ("flood",))
+
+    def blackboard_keys(self) -> dict[str, KeySpec]:
+        return flood_version_keys(self.params.signal)
+
+    def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        name = self.params.signal
+        raised, epoch, age = ctx.bb[name], ctx.bb[f"{name}.epoch"], ctx.bb[f"{name}.age"]
+        was = raised[idx]
+        epoch[idx] = np.where(was, (epoch[idx].astype(np.int64) % EPOCHS + 1) % EPOCHS, epoch[idx])
+        age[idx] = np.where(was, 0, age[idx])
+        raised[idx] = False
         return constant(status.SUCCESS, len(idx))

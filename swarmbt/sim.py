@@ -155,6 +155,7 @@ class Simulation:
             for key, spec in runner.blackboard_keys().items():
                 self.bb.declare(key, spec)
             self.runners.append(runner)
+        self.signals.use_versions(self.bb)  # floods some tree lowers keep versions (world/signals.py)
 
         self.bb["phase"][:] = self.machine.initial
         self.bb["role"][:] = scenario.swarm.roles.index(scenario.swarm.initial_role)

@@ -15,6 +15,27 @@ remembers its own value can only ever fall, and would never notice that the last
 **Flood**: a one-shot command. It is raised by a node (``emit_flood``) and every robot that hears it
 from a relay raises it too, so it spreads one hop per step and latches.
 
+**Flood that can be lowered** (some tree of the scenario uses ``lower_flood`` on it, which declares
+the keys below): each robot holds a *version* of the flood, and the newest version wins.
+
+* state: the raised bit ``<flood>`` (what ``{flood: F}`` reads), ``<flood>.epoch`` in
+  0..:data:`EPOCHS` - 1 and ``<flood>.age`` in 0..:data:`MAX_AGE`, all three broadcast (10 bits:
+  1 + 3 + 6); and ``<flood>.heals`` in 0..:data:`WINDOW`, which stays on the robot. The *count*
+  ``c = 2 * epoch + raised`` runs modulo ``M = 2 * EPOCHS`` = 16: a raise turns ``(e, lowered)``
+  into ``(e, raised)``, a lower turns ``(e, raised)`` into ``(e + 1, lowered)``, and either sets
+  the age to 0. Raising a raised flood or lowering a lowered one changes nothing.
+* each step a robot takes, from its own state and each relay's message, the age plus one (held at
+  ``MAX_AGE``): the age of that version now. If the least such age is below ``MAX_AGE`` (a version
+  made in the last ``MAX_AGE`` steps is about) it takes the youngest version; of several equally
+  young, a lowered one before a raised one, then the larger epoch. Otherwise (every version heard
+  is old) it takes the heard version *newest within the window*: count ahead of its own by
+  ``d = (c' - c) mod M`` in 1..:data:`WINDOW` = 7, the largest such ``d`` -- but at most
+  ``WINDOW`` times until it next holds a young version (``<flood>.heals`` counts them down).
+
+Ages are a bounded clock every holder of a version advances in step, so among young versions the
+youngest is the latest raise or lower, at every robot alike; the window carries a version to robots
+that come back after ``MAX_AGE`` steps. docs/trees.md states the property and its limits.
+
 Sources (``source:``) are predicates on the robot's own senses and blackboard and on what it heard:
 ``at_nest``, ``at_food``, ``carrying``, ``puller``, ``is_<role>`` and ``hears_<role>``.
 
@@ -34,6 +55,7 @@ from numpy.typing import NDArray
 
 from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses
 from swarmbt.errors import ScenarioError, did_you_mean
+from swarmbt.neighbourhood import Heard
 from swarmbt.scenario.model import Scenario
 from swarmbt.world.radio import SparseRadio
 
@@ -67,10 +89,32 @@ class Gradient:
     sources_relay_only: bool
 
 
+EPOCHS = 8
+"""Epochs of a flood that can be lowered, counted modulo this (3 bits in a message)."""
+MAX_AGE = 63
+"""Ages of a flood version are held at this (6 bits in a message): a version older is "old"."""
+WINDOW = 7
+"""Counts up to this far ahead (modulo ``2 * EPOCHS``) are newer; as far behind, older."""
+COUNTS = 2 * EPOCHS
+
+
+def flood_version_keys(name: str) -> dict[str, KeySpec]:
+    """The keys beyond ``<name>`` that a flood that can be lowered keeps (declared by
+    ``lower_flood``; their presence on the blackboard is what turns the protocol on)."""
+    return {
+        f"{name}.epoch": KeySpec(np.int8, 0, f"epoch of flood '{name}' (0..{EPOCHS - 1}, modulo {EPOCHS})", True),
+        f"{name}.age": KeySpec(np.int8, MAX_AGE, f"steps since flood '{name}' was last raised or lowered "
+                               f"(held at {MAX_AGE})", True),
+        f"{name}.heals": KeySpec(np.int8, WINDOW, f"old versions of flood '{name}' this robot may still "
+                                 f"take before it next holds a young one"),
+    }
+
+
 @dataclass(frozen=True)
 class Flood:
     name: str
     relay: tuple[int, ...] | None
+    versioned: bool = False
 
 
 class SignalLayer:
@@ -102,6 +146,13 @@ class SignalLayer:
                 assert spec.flood is not None
                 codes = _relay_codes(spec.flood.relay, roles, (*base, "relay"))
                 self.floods.append(Flood(name, None if codes is None else tuple(codes)))
+
+    def use_versions(self, bb: Blackboard) -> None:
+        """Turn on the lowerable protocol for each flood whose version keys ``bb`` declares
+        (:func:`flood_version_keys`, declared by the ``lower_flood`` nodes of the trees)."""
+        self.floods = [
+            Flood(f.name, f.relay, f"{f.name}.age" in bb.specs) for f in self.floods
+        ]
 
     def kinds(self) -> dict[str, str]:
         return {g.name: "gradient" for g in self.gradients} | {f.name: "flood" for f in self.floods}
@@ -169,6 +220,9 @@ class SignalLayer:
             value = np.where(least < cap, least + 1, 0).astype(np.int32)
             self._store(bb, g, value, senses, radio, active)
         for f in self.floods:
+            if f.versioned:  # one computation, on the pairs (the dense radio's as a list)
+                self._update_version(bb, f, radio.neighbourhood.of(), active)
+                continue
             got = (heard_by & radio.messages[f.name][:, :, None]).any(axis=1).reshape(-1)
             col = bb[f.name]
             np.copyto(col, col | got, where=active)
@@ -184,9 +238,45 @@ class SignalLayer:
             value = np.where(least < cap, least + 1, 0).astype(np.int32)
             self._store(bb, g, value, senses, radio, active)
         for f in self.floods:
+            if f.versioned:
+                self._update_version(bb, f, heard, active)
+                continue
             got = heard.any(heard.values(f.name))
             col = bb[f.name]
             np.copyto(col, col | got, where=active)
+
+    def _update_version(self, bb: Blackboard, f: Flood, heard: Heard, active: NDArray[np.bool_]) -> None:
+        """One step of a flood that can be lowered (module docstring), for every row at once from
+        the pairs heard; rows not ``active`` keep their state. Keys holding values out of range
+        (an arbitrary start) are read modulo ``EPOCHS`` and clipped to 0..``MAX_AGE``."""
+        raised, epoch, age, heals = (bb[f.name], bb[f"{f.name}.epoch"], bb[f"{f.name}.age"],
+                                     bb[f"{f.name}.heals"])
+        own_c = 2 * (epoch.astype(np.int64) % EPOCHS) + raised
+        own_a = np.minimum(np.clip(age.astype(np.int64), 0, MAX_AGE) + 1, MAX_AGE)
+        sent_c = 2 * (heard.values(f"{f.name}.epoch").astype(np.int64) % EPOCHS) + heard.values(f.name)
+        sent_a = np.minimum(np.clip(heard.values(f"{f.name}.age").astype(np.int64), 0, MAX_AGE) + 1, MAX_AGE)
+        relayed = np.ones(len(heard), dtype=bool) if f.relay is None else heard.from_role(*f.relay)
+        # the youngest age about: own, or a relay's
+        youngest = np.minimum(own_a, heard.minimum(sent_a, relayed, empty=MAX_AGE))
+        # of the versions that young, the one with the largest rank: lowered before raised, then epoch
+        rank_own = np.where(own_a == youngest, _rank(own_c), -1)
+        tied = relayed & (sent_a == youngest.take(heard.receiver))
+        rank_heard = -heard.minimum(-_rank(sent_c), tied, empty=1)
+        best = np.maximum(rank_own, rank_heard)
+        young_c = _count_of_rank(best)
+        # all old: the heard count furthest ahead within the window, while heals last
+        ahead = (sent_c - own_c.take(heard.receiver)) % COUNTS
+        newer = relayed & (ahead >= 1) & (ahead <= WINDOW)
+        step = -heard.minimum(-ahead, newer, empty=0)
+        left = np.clip(heals.astype(np.int64), 0, WINDOW)
+        heal = (youngest >= MAX_AGE) & (step > 0) & (left > 0)
+        old_c = np.where(heal, (own_c + step) % COUNTS, own_c)
+        young = youngest < MAX_AGE
+        new_c = np.where(young, young_c, old_c)
+        np.copyto(raised, (new_c % 2).astype(bool), where=active)
+        np.copyto(epoch, (new_c // 2).astype(epoch.dtype), where=active)
+        np.copyto(age, youngest.astype(age.dtype), where=active)
+        np.copyto(heals, np.where(young, WINDOW, left - heal).astype(heals.dtype), where=active)
 
     def _store(
         self, bb: Blackboard, g: Gradient, value: NDArray[np.int32], senses: Senses, radio: Radio,
@@ -217,6 +307,22 @@ class SignalLayer:
         for f in self.floods:
             relay = self._is_relay(role, f.relay)
             messages[f.name] = (relay & bb[f.name]).reshape(worlds, n)
+            if f.versioned:  # receivers listen to relays only (by their role), so no mask is needed
+                for key in (f"{f.name}.epoch", f"{f.name}.age"):
+                    messages[key] = bb[key].reshape(worlds, n).copy()
+
+
+def _rank(count: NDArray[np.int64]) -> NDArray[np.int64]:
+    """The tie order of equally young versions: any lowered one above any raised one, then the
+    larger epoch (``count`` = 2 * epoch + raised). A function of the version alone, so every robot
+    that sees the same two versions picks the same one."""
+    return (1 - count % 2) * EPOCHS + count // 2
+
+
+def _count_of_rank(rank: NDArray[np.int64]) -> NDArray[np.int64]:
+    """The count whose :func:`_rank` is ``rank``."""
+    lowered = rank >= EPOCHS
+    return np.where(lowered, 2 * (rank - EPOCHS), 2 * rank + 1)
 
 
 def signal_keys(kinds: Mapping[str, str]) -> dict[str, KeySpec]:
