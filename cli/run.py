@@ -215,11 +215,17 @@ def summary_table(loaded: LoadedScenario, report: Any) -> Table:
         table.add_column(header, justify=justify)  # type: ignore[arg-type]
     for phase in phases:
         table.add_column(f"→ {phase}", justify="right")
+    # a colony that switches back into its initial phase: when, and how often robots changed phase
+    back = any(s.get("to") == initial for r in report.runs for s in r.switches)
+    if back:
+        table.add_column(f"→ {initial} (back)", justify="right")
+        table.add_column("phase changes max / mean", justify="right")
     faulty = bool(loaded.model.faults)
     if faulty:
         table.add_column("robots struck", justify="left")
     for r in report.runs:
         struck = [_struck_cell(r.faults)] if faulty else []
+        returns = [_back_cell(r.switches, initial), _changes_cell(r.phase_changes)] if back else []
         table.add_row(
             str(r.seed),
             _cell(r.found),
@@ -228,9 +234,25 @@ def summary_table(loaded: LoadedScenario, report: Any) -> Table:
             _cell(r.return_rate, "{:.4f}"),
             _cell(r.found_in_phase),
             *(_switch_cell(r.phases.get(p)) for p in phases),
+            *returns,
             *struck,
         )
     return table
+
+
+def _back_cell(switches: list[dict[str, Any]], initial: str) -> str:
+    """``120 → 340 (2×)``: the first and the last step a robot switched back into ``initial``, and
+    how many occurrences of such switches there were."""
+    into = [s for s in switches if s.get("to") == initial]
+    if not into:
+        return "—"
+    first = min(int(s["first"]) for s in into)
+    last = max(int(s["last"]) for s in into)
+    return f"{first} → {last} ({len(into)}×)"
+
+
+def _changes_cell(changes: dict[str, Any]) -> str:
+    return f"{changes.get('max', 0)} / {float(changes.get('mean', 0.0)):.2f}"
 
 
 def _struck_cell(faults: list[dict[str, Any]]) -> str:

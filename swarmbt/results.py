@@ -14,7 +14,7 @@ from typing import Any
 from swarmbt.provenance import provenance
 
 RUN_COLUMNS = ("seed", "found", "time_found", "returned", "return_rate", "found_in_phase", "phases",
-               "state_digest", "steps_run", "switches", "faults", "settling")
+               "state_digest", "steps_run", "switches", "faults", "settling", "phase_changes")
 """The keys of each run in ``run --json``, in order (and the columns of :meth:`RunReport.to_pandas`)."""
 
 
@@ -28,7 +28,11 @@ class RunResult:
     which a robot entered it, their spread and how many robots did. ``switches`` lists each colony
     switch that happened (``from`` → ``to``): the steps the first and the last robot took it, the
     spread between them, how many robots took it and how many were left behind in ``from`` at the
-    end (:class:`swarmbt.world.metrics.SwitchStats`). ``faults`` lists each robot a fault struck,
+    end (:class:`swarmbt.world.metrics.SwitchStats`), one entry per *occurrence* of a switch, each
+    with its ``occurrence`` index (0, 1, ... per ``from`` → ``to`` pair): a colony that switches
+    back and forth lists each time. ``phase_changes`` is ``{"max", "mean"}``: the most phase
+    switches any robot made, and the mean over the robots, so an oscillating colony shows.
+    ``faults`` lists each robot a fault struck,
     ``{"mode", "robot", "step"}`` (one entry per robot and mode, at the first step it was struck);
     ``settling`` each gradient's settling after a strike, ``{"signal", "after", "steps"}``
     (:mod:`swarmbt.world.settling`). Both are empty for a scenario without faults.
@@ -46,6 +50,7 @@ class RunResult:
     switches: list[dict[str, Any]] = field(default_factory=list)
     faults: list[dict[str, Any]] = field(default_factory=list)
     settling: list[dict[str, Any]] = field(default_factory=list)
+    phase_changes: dict[str, Any] = field(default_factory=lambda: {"max": 0, "mean": 0.0})
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -61,6 +66,7 @@ class RunResult:
             "switches": self.switches,
             "faults": self.faults,
             "settling": self.settling,
+            "phase_changes": self.phase_changes,
         }
 
 

@@ -466,6 +466,7 @@ class Simulation:
                     switches=[s.to_json() for s in self.metrics.switch_stats(w, phase[w * self.n : (w + 1) * self.n])],
                     faults=self.faults.struck(w) if self.faults is not None else [],
                     settling=self.settling.events(w) if self.settling is not None else [],
+                    phase_changes=self.metrics.phase_changes(w),
                 )
             )
         return out

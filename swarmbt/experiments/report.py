@@ -34,7 +34,8 @@ those worlds whose spread was at most ``SYNC_STEPS`` (20) steps, and how many le
 in ``from`` at the end of the run. The 95th percentile is the nearest-rank one: of ``n`` spreads in
 increasing order, the ``ceil(0.95 n)``-th. Runs recorded before swarmbt stored switches
 (``switches`` NULL) are left out of these numbers and counted as not recorded: they are not runs
-without a switch.
+without a switch. Only each switch's first occurrence (``occurrence`` 0) is counted: a colony that
+switches back and later switches the same way again adds no second entry to these tables.
 
 When the runs vary the swarm size (the grid's ``swarm.robots``), the report also gives each
 algorithm's boundary at each size, for the scaling study (:mod:`.scaling`).
@@ -273,7 +274,8 @@ class SwitchSynchrony:
         """The numbers of ``rows`` (runs without recorded switches are not counted)."""
         recorded = [r for r in rows if r.switches is not None]
         taken = [
-            s for r in recorded for s in r.switches or () if s.get("from") == source and s.get("to") == target
+            s for r in recorded for s in first_occurrences(r.switches)
+            if s.get("from") == source and s.get("to") == target
         ]
         spreads = [int(s["spread"]) for s in taken]
         return cls(
@@ -315,6 +317,14 @@ class SwitchSynchrony:
         }
 
 
+def first_occurrences(switches: Iterable[dict[str, Any]] | None) -> list[dict[str, Any]]:
+    """The entries of a run's ``switches`` that are the first occurrence of their ``from`` → ``to``
+    pair (``occurrence`` 0; entries recorded before occurrences were counted have none and are
+    first). The synchrony tables are over these: a colony that switches back and forth is counted
+    once per switch, as before."""
+    return [s for s in switches or () if int(s.get("occurrence") or 0) == 0]
+
+
 def switch_synchrony(rows: Iterable[RunRow]) -> tuple[SwitchSynchrony, ...]:
     """The synchrony of every switch that occurs in ``rows``.
 
@@ -331,7 +341,7 @@ def switch_synchrony(rows: Iterable[RunRow]) -> tuple[SwitchSynchrony, ...]:
     for scenario, members in by_scenario.items():
         earliest: dict[tuple[str, str], int] = {}
         for r in members:
-            for s in r.switches or ():
+            for s in first_occurrences(r.switches):
                 kind = (str(s["from"]), str(s["to"]))
                 earliest[kind] = min(earliest.get(kind, int(s["first"])), int(s["first"]))
         by_d: dict[float, list[RunRow]] = {}

@@ -20,7 +20,7 @@ The layout (``schema_version`` 1; see docs/experiments.md)::
 
     runs(id, sweep, scenario, scenario_file, scenario_hash, grid, food_distance, seed, steps,
          found, time_found, returned, return_rate, found_in_phase, phases, state_digest,
-         steps_run, swarmbt_version, created, switches, faults, settling)
+         steps_run, swarmbt_version, created, switches, faults, settling, phase_changes)
     provenance(sweep, fingerprint, swarmbt, python, numpy, pymunk, machine, cpu_features,
                cpu_baseline, document, runs, first_recorded, last_recorded)
     series(run, every, columns, rows, data)
@@ -36,7 +36,10 @@ which is not the same as ``[]``, no switch happened), and gets the column (``ALT
 COLUMN switches TEXT``, NULL in its old rows) when it is next opened for writing or written to.
 Older swarmbt versions leave it NULL in the rows they add. The ``faults`` column (JSON: the robots a
 fault struck, :attr:`RunResult.faults`) and the ``settling`` column (each gradient's settling time
-after a strike, :attr:`RunResult.settling`) are additive in exactly the same way.
+after a strike, :attr:`RunResult.settling`) are additive in exactly the same way, and so is the
+``phase_changes`` column (JSON ``{"max", "mean"}``: phase switches per robot,
+:attr:`RunResult.phase_changes`). Each entry of ``switches`` is one occurrence of a switch, with
+its ``occurrence`` index (entries recorded before occurrences were counted have none: read it as 0).
 
 The ``series`` table (a sweep's optional time series, ``series: {every: K}``) holds one row per run
 that has one: ``run`` is the run's ``runs.id``; ``columns`` a JSON list of the series' column names
@@ -118,6 +121,7 @@ CREATE TABLE IF NOT EXISTS runs (
     switches        TEXT,
     faults          TEXT,
     settling        TEXT,
+    phase_changes   TEXT,
     UNIQUE (scenario_hash, seed)
 );
 CREATE INDEX IF NOT EXISTS runs_by_scenario ON runs (scenario, food_distance);
@@ -179,9 +183,10 @@ COLUMNS: tuple[str, ...] = (
     "switches",
     "faults",
     "settling",
+    "phase_changes",
 )
-_JSON_COLUMNS = frozenset({"grid", "phases", "switches", "faults", "settling"})
-ADDITIVE = ("switches", "faults", "settling")
+_JSON_COLUMNS = frozenset({"grid", "phases", "switches", "faults", "settling", "phase_changes"})
+ADDITIVE = ("switches", "faults", "settling", "phase_changes")
 """Columns added after the layout's first version: NULL (read as ``None``) where not recorded, and
 added (``ALTER TABLE runs ADD COLUMN … TEXT``) to an older database opened for writing."""
 
@@ -195,8 +200,9 @@ class RunRow:
     step cap, ``steps_run`` the steps the world actually ran. ``switches`` lists the run's colony
     switches (``from``, ``to``, ``first``, ``last``, ``spread``, ``robots``, ``left_behind``),
     ``faults`` the robots a fault struck (``mode``, ``robot``, ``step``) and ``settling`` each
-    gradient's settling after a strike (``signal``, ``after``, ``steps``); each is ``None`` for a run
-    recorded before swarmbt stored it.
+    gradient's settling after a strike (``signal``, ``after``, ``steps``), ``phase_changes`` the
+    phase switches per robot (``max``, ``mean``); each is ``None`` for a run recorded before swarmbt
+    stored it. A switch is listed once per occurrence (``occurrence``: 0, 1, ... per pair).
     """
 
     sweep: str
@@ -220,6 +226,7 @@ class RunRow:
     switches: list[dict[str, Any]] | None = None
     faults: list[dict[str, Any]] | None = None
     settling: list[dict[str, Any]] | None = None
+    phase_changes: dict[str, Any] | None = None
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -337,6 +344,7 @@ def row_from_result(
         switches=[dict(s) for s in result.switches],
         faults=[dict(f) for f in result.faults],
         settling=[dict(e) for e in result.settling],
+        phase_changes=dict(result.phase_changes),
     )
 
 
@@ -735,6 +743,7 @@ class ResultsStore:
             "switches": pa.string(),
             "faults": pa.string(),
             "settling": pa.string(),
+            "phase_changes": pa.string(),
         }
         columns: dict[str, list[Any]] = {name: [] for name in COLUMNS}
         for r in self.conn.execute(self._select()):

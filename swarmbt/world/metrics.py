@@ -34,7 +34,15 @@ class SwitchStats:
     took it, how many robots did (each counted once), how many were still in ``from`` at the end of
     the run (left behind), and into how many parts the radio network fell at the step the first
     robot switched (1: everyone could hear everyone through relays; more: the colony was split,
-    and a signal could not have reached every robot)."""
+    and a signal could not have reached every robot).
+
+    ``occurrence`` numbers the occurrences of one ``from`` → ``to`` pair from 0. An occurrence is a
+    maximal run of ``from`` → ``to`` switches in which no robot switched back ``to`` → ``from``: the
+    first ``from`` → ``to`` switch of the run opens it, every later one joins it (robots that follow
+    a few steps late belong to the same colony switch), and it ends when a robot switches back. The
+    next ``from`` → ``to`` switch after that opens occurrence 1, and so on. ``first``, ``last``,
+    ``robots`` and ``components`` are the occurrence's own; ``left_behind`` is, for every
+    occurrence alike, the robots in ``from`` at the end of the run."""
 
     source: str
     target: str
@@ -43,6 +51,7 @@ class SwitchStats:
     robots: int
     left_behind: int
     components: int
+    occurrence: int = 0
 
     @property
     def spread(self) -> int:
@@ -51,7 +60,7 @@ class SwitchStats:
     def to_json(self) -> dict[str, Any]:
         return {"from": self.source, "to": self.target, "first": self.first, "last": self.last,
                 "spread": self.spread, "robots": self.robots, "left_behind": self.left_behind,
-                "components": self.components}
+                "components": self.components, "occurrence": self.occurrence}
 
 
 class Metrics:
@@ -74,6 +83,12 @@ class Metrics:
         self.switch_last = np.full((worlds, p, p), -1, dtype=np.int64)
         self.switched = np.zeros((worlds, p, p, n), dtype=bool)
         self.switch_components = np.zeros((worlds, p, p), dtype=np.int64)
+        # every occurrence of a switch (SwitchStats.occurrence): per world, [from, to, first, last,
+        # robots taking it, components] of each, and the one of each (from, to) pair still open
+        self.occurrences: list[list[list[Any]]] = [[] for _ in range(worlds)]
+        self._open: list[dict[tuple[int, int], int]] = [{} for _ in range(worlds)]
+        self.changes = np.zeros((worlds, n), dtype=np.int64)
+        """Phase switches each robot made."""
 
     def observe_food(
         self, step: int, at_food: NDArray[np.bool_], phase: NDArray[np.int16], active: NDArray[np.bool_]
@@ -108,20 +123,51 @@ class Metrics:
                 self.switch_components[w, o, p] = radio_components(_world_links(heard, w, self.n))
             self.switch_last[w, o, p] = step
             self.switched[w, o, p, r] = True
+            self.changes[w, r] += 1
+            self._occurrence(w, r, o, p, step, heard)
+
+    def _occurrence(self, w: int, r: int, o: int, p: int, step: int, heard: NDArray[np.bool_] | Neighbours) -> None:
+        """Robot ``r`` of world ``w`` switched ``o`` → ``p``: join the pair's open occurrence or
+        open a new one, and close the reverse pair's."""
+        open_ = self._open[w]
+        open_.pop((p, o), None)
+        k = open_.get((o, p))
+        if k is None:
+            comps = (int(self.switch_components[w, o, p]) if self.switch_last[w, o, p] == step
+                     and self.switch_first[w, o, p] == step else radio_components(_world_links(heard, w, self.n)))
+            self.occurrences[w].append([o, p, step, step, {r}, comps])
+            open_[(o, p)] = len(self.occurrences[w]) - 1
+        else:
+            occ = self.occurrences[w][k]
+            occ[3] = step
+            occ[4].add(r)
 
     def switch_stats(self, w: int, final_phase: NDArray[np.int16]) -> list[SwitchStats]:
-        """World ``w``'s colony switches that happened, in the order they first happened;
+        """World ``w``'s colony switches that happened, one per occurrence (:class:`SwitchStats`),
+        in the order they first happened;
         ``final_phase`` is its robots' phases at the end of the run."""
-        o, p = np.nonzero(self.switch_first[w] >= 0)
-        order = np.lexsort((p, o, self.switch_first[w, o, p]))
+        occs = self.occurrences[w]
+        seen: dict[tuple[int, int], int] = {}
+        index = []
+        for o, p, *_ in occs:
+            index.append(seen.get((o, p), 0))
+            seen[(o, p)] = index[-1] + 1
+        order = sorted(range(len(occs)), key=lambda k: (occs[k][2], occs[k][0], occs[k][1], index[k]))
         return [
             SwitchStats(
-                self.phases[int(o[k])], self.phases[int(p[k])], int(self.switch_first[w, o[k], p[k]]),
-                int(self.switch_last[w, o[k], p[k]]), int(self.switched[w, o[k], p[k]].sum()),
-                int(np.count_nonzero(final_phase == o[k])), int(self.switch_components[w, o[k], p[k]]),
+                self.phases[occs[k][0]], self.phases[occs[k][1]], int(occs[k][2]), int(occs[k][3]),
+                len(occs[k][4]), int(np.count_nonzero(final_phase == occs[k][0])), int(occs[k][5]),
+                index[k],
             )
             for k in order
         ]
+
+    def phase_changes(self, w: int) -> dict[str, Any]:
+        """How many times world ``w``'s robots switched phase: the most any robot did, and the mean
+        over its robots."""
+        changes = self.changes[w]
+        return {"max": int(changes.max()) if len(changes) else 0,
+                "mean": float(changes.mean()) if len(changes) else 0.0}
 
     def phase_stats(self, w: int) -> dict[str, PhaseStats]:
         out = {}

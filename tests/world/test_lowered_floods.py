@@ -4,8 +4,6 @@ only delays, and any starting state of the keys recovers (docs/trees.md, "Floods
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 import pytest
 import yaml
@@ -207,7 +205,7 @@ def test_twenty_percent_message_loss_only_delays_the_lower() -> None:
             line.step()
             assert not line.bb["f"].any()  # and nothing raised it again
     # a hop is crossed with probability 0.8 a step, so 9 hops take 9 / 0.8 ~ 11 steps on average
-    assert 9 <= min(reached) and np.mean(reached) < 20
+    assert min(reached) >= 9 and np.mean(reached) < 20
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -276,5 +274,7 @@ def test_a_colony_raised_and_lowered_again_and_again_gives_equal_digests_in_both
     assert digests[0] == digests[1] == digests[2]
     at_nest = sims[0].results()[0]
     switches = at_nest.switches
-    assert [s["from"] for s in switches[:2]] == ["calm", "alert"]
+    assert [(s["from"], s["occurrence"]) for s in switches[:4]] == [
+        ("calm", 0), ("alert", 0), ("calm", 1), ("alert", 1)]
+    assert at_nest.phase_changes["max"] >= 4
     assert "alarm.epoch" in sims[0].bb and int(sims[0].bb["alarm.epoch"].max()) >= 2
