@@ -292,6 +292,72 @@ def unreachable_phases(model: Scenario) -> list[str]:
     return [p for p in phases if p not in seen]
 
 
+def _guarded(cond: Condition) -> bool:
+    """Whether ``cond`` can hold only after the robot has spent at least a step in its phase: it is
+    ``{in_phase_for: K}`` with K ≥ 1, an ``all`` with a guarded member, or an ``any`` whose members
+    are all guarded. (A ``not`` never guards: ``{not: {in_phase_for: K}}`` holds on entry.)"""
+    if cond.in_phase_for is not None:
+        return cond.in_phase_for >= 1
+    if cond.all_ is not None:
+        return any(_guarded(c) for c in cond.all_)
+    if cond.any_ is not None:
+        return bool(cond.any_) and all(_guarded(c) for c in cond.any_)
+    return False
+
+
+def _literals(cond: Condition) -> list[tuple[Any, bool]]:
+    """The plain tests ``cond`` requires (its top-level conjunction), each as (test, polarity)."""
+    if cond.all_ is not None:
+        return [lit for c in cond.all_ for lit in _literals(c)]
+    if cond.not_ is not None and cond.not_.all_ is None and cond.not_.any_ is None:
+        return [(lit, not pol) for lit, pol in _literals(cond.not_)]
+    if cond.any_ is not None or cond.not_ is not None:
+        return []
+    return [(cond, True)]
+
+
+def _exclusive(a: Condition, b: Condition) -> bool:
+    """Whether ``a`` and ``b`` plainly cannot hold together: one requires a test the other requires
+    false (``{flood: F}`` and ``{not: {flood: F}}``), a gradient 0 for some steps and non-zero for
+    some, or above V and below W ≤ V + 1 (values are whole hop counts)."""
+    for la, pa in _literals(a):
+        for lb, pb in _literals(b):
+            if la == lb and pa != pb:
+                return True
+            if not (pa and pb) or la.signal is None or la.signal != lb.signal:
+                continue
+            if (la.zero_for is not None and lb.nonzero_for is not None) or (
+                la.nonzero_for is not None and lb.zero_for is not None
+            ):
+                return True
+            for hi, lo in ((la, lb), (lb, la)):
+                if hi.above is not None and lo.below is not None and lo.below <= hi.above + 1:
+                    return True
+    return False
+
+
+def ping_pong(model: Scenario) -> list[str]:
+    """Warnings for each pair of rules A → B and B → A that can both hold at once with nothing to
+    stop a robot alternating between A and B (docs/scenario-format.md#switch-rules-that-ping-pong)."""
+    rules = [
+        (name, k, rule) for name, phase in model.phases.phases.items() for k, rule in enumerate(phase.switch)
+    ]
+    out = []
+    for a, i, there in rules:
+        for b, j, back in rules:
+            if not (there.to == b and back.to == a and (a, i) < (b, j)):
+                continue
+            if _guarded(there.when) or _guarded(back.when) or _exclusive(there.when, back.when):
+                continue
+            out.append(
+                f"phases.{a}.switch.{i}: rules {a} → {b} (phases.{a}.switch.{i}) and {b} → {a} "
+                f"(phases.{b}.switch.{j}) can both hold at once, and nothing stops a robot switching "
+                f"back and forth between them; guard either with in_phase_for, e.g. "
+                f"when: {{all: [..., {{in_phase_for: 50}}]}}"
+            )
+    return out
+
+
 def world_info(model: Scenario) -> WorldInfo:
     """What behaviour nodes are checked against when their trees parse."""
     return WorldInfo(
@@ -459,7 +525,7 @@ def check_scenario(
         f"phases.{p}: phase '{p}' is unreachable: no switch rule leads to it from the initial phase "
         f"'{model.phases.initial}'"
         for p in unreachable_phases(model)
-    ]
+    ] + ping_pong(model)
     trees, settings = _parse_trees(model, library, errors, notes)
     if errors:
         raise combine(errors)
