@@ -14,8 +14,8 @@ from swarmbt.errors import ScenarioWarning
 from swarmbt.scenario.loader import load_scenario, load_scenario_text
 
 ROOT = Path(__file__).resolve().parents[1]
-SHIPPED = [p for p in sorted((ROOT / "scenarios").glob("*.yaml")) + sorted((ROOT / "scenarios" / "gallery").glob("*.yaml"))
-           if not p.name.endswith("-sweep.yaml")]  # sweep files are not scenarios
+_FILES = sorted((ROOT / "scenarios").glob("*.yaml")) + sorted((ROOT / "scenarios" / "gallery").glob("*.yaml"))
+SHIPPED = [p for p in _FILES if not p.name.endswith("-sweep.yaml")]  # sweep files are not scenarios
 
 
 def _notes(there: Any, back: Any) -> list[str]:
