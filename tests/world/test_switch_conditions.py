@@ -96,7 +96,7 @@ def test_switch_stats_count_the_robots_left_behind() -> None:
     _, sim = _switch_steps(_scenario({"signal": "mark", "above": 0}), steps=20)
     (switch,) = sim.metrics.switch_stats(0, sim.bb["phase"][:ROBOTS])
     assert switch.to_json() == {"from": "a", "to": "b", "first": 1, "last": 1, "spread": 0,
-                                "robots": PULLERS, "left_behind": ROBOTS - PULLERS, "components": 1}
+                                "robots": PULLERS, "left_behind": ROBOTS - PULLERS, "components": 1, "occurrence": 0}
 
 
 def test_no_switch_no_switch_stats() -> None:
