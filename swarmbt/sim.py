@@ -155,6 +155,7 @@ class Simulation:
             for key, spec in runner.blackboard_keys().items():
                 self.bb.declare(key, spec)
             self.runners.append(runner)
+        self.signals.use_versions(self.bb)  # floods some tree lowers keep versions (world/signals.py)
 
         self.bb["phase"][:] = self.machine.initial
         self.bb["role"][:] = scenario.swarm.roles.index(scenario.swarm.initial_role)
@@ -465,6 +466,7 @@ class Simulation:
                     switches=[s.to_json() for s in self.metrics.switch_stats(w, phase[w * self.n : (w + 1) * self.n])],
                     faults=self.faults.struck(w) if self.faults is not None else [],
                     settling=self.settling.events(w) if self.settling is not None else [],
+                    phase_changes=self.metrics.phase_changes(w),
                 )
             )
         return out
