@@ -40,6 +40,8 @@ NEST_EDGE = "#636363"
 FOOD = "#fec44f"
 FOOD_EDGE = "#cc8400"
 LINK = "#8fb8de"
+OBSTACLE = "#737373"
+"""Fill of an obstacle (its edge is the wall's colour)."""
 PULLER = "#000000"
 ROBOT_EDGE = "#303030"
 HEADING = "#1a1a1a"
@@ -80,5 +82,5 @@ def hex_to_rgb(color: str) -> tuple[int, int, int]:
 def fixed_colors() -> list[str]:
     """Every colour a picture draws on purpose (kept exact when a GIF palette is built)."""
     named = [*ROLE_COLORS.values(), *PHASE_COLORS.values(), *EXTRA]
-    named += [WALL, OUTSIDE, ARENA, NEST, NEST_EDGE, FOOD, FOOD_EDGE, LINK, PULLER, ROBOT_EDGE, HEADING]
+    named += [WALL, OUTSIDE, ARENA, NEST, NEST_EDGE, FOOD, FOOD_EDGE, LINK, OBSTACLE, PULLER, ROBOT_EDGE, HEADING]
     return list(dict.fromkeys(named))

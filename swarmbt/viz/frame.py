@@ -19,6 +19,8 @@ from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.scenario.loader import LoadedScenario
 from swarmbt.scenario.model import Scenario
 
+from .scene import scene_of
+
 BEACON = "beacon"
 """The role whose radio links are drawn (the gradient's relays)."""
 
@@ -56,6 +58,8 @@ class Frame:
     positions: NDArray[np.float64]
     headings: NDArray[np.float64]
     food: NDArray[np.float64]
+    """(sources, 2): the food positions the simulation gives (today: source 0's); see
+    :func:`swarmbt.viz.scene.source_positions` for the others."""
     role: NDArray[np.intp]
     phase: NDArray[np.intp]
     puller: NDArray[np.bool_]
@@ -66,6 +70,9 @@ class Frame:
     seed: int | None
     stopped: bool
     blackboard: Mapping[str, NDArray[Any]]
+    links: NDArray[np.intp] | None = None
+    """(k, 2) pairs of robots that heard each other at the step (the view's ``links``); None for a
+    view without them (one made by hand), whose links are then the pairs in radio range."""
 
     @classmethod
     def from_view(cls, view: Mapping[str, Any], seed: int | None = None) -> Frame:
@@ -79,10 +86,11 @@ class Frame:
             return np.full(n, default, dtype=dtype)
 
         given_seed = view.get("seed")
+        links = view.get("links")
         return cls(
             positions=np.asarray(view["positions"], dtype=np.float64).reshape(n, 2),
             headings=np.asarray(view["headings"], dtype=np.float64).reshape(n),
-            food=np.asarray(view["food"], dtype=np.float64).reshape(2),
+            food=np.asarray(view["food"], dtype=np.float64).reshape(-1, 2),
             role=column("role", np.intp, 0),
             phase=column("phase", np.intp, 0),
             puller=column("puller", np.bool_, False),
@@ -93,6 +101,7 @@ class Frame:
             seed=seed if seed is not None else (None if given_seed is None else int(given_seed)),
             stopped=bool(view.get("stopped", False)),
             blackboard=bb,
+            links=None if links is None else np.asarray(links, dtype=np.intp).reshape(-1, 2),
         )
 
     @property
@@ -133,6 +142,25 @@ def beacon_links(
     return np.stack([pts[i[keep]], pts[j[keep]]], axis=1)
 
 
+def heard_beacon_links(
+    positions: NDArray[np.float64], linked: NDArray[np.bool_], pairs: NDArray[np.intp]
+) -> NDArray[np.float64]:
+    """Segments ``(k, 2, 2)`` of the heard ``pairs`` (``(k, 2)`` robot indices) whose two robots
+    are both ``linked``: the links a gradient was relayed over at that step."""
+    keep = linked[pairs[:, 0]] & linked[pairs[:, 1]] if len(pairs) else np.zeros(0, dtype=bool)
+    chosen = pairs[keep]
+    return np.stack([positions[chosen[:, 0]], positions[chosen[:, 1]]], axis=1).reshape(-1, 2, 2)
+
+
+def drawn_links(frame: Frame, comm_range: float) -> NDArray[np.float64]:
+    """The beacon links a picture draws: the heard ones when the view says which were heard, else
+    every beacon pair within ``comm_range``."""
+    beacon = frame.is_role(BEACON)
+    if frame.links is not None:
+        return heard_beacon_links(frame.positions, beacon, frame.links)
+    return beacon_links(frame.positions, beacon, comm_range)
+
+
 @dataclass(frozen=True)
 class Bounds:
     """The square of the world a picture shows, in metres."""
@@ -155,19 +183,21 @@ MIN_HALF_SPAN = 0.5
 
 
 def bounds_for(frames: Sequence[Frame], scenario: Scenario, extent: Extent | str) -> Bounds:
-    """The square shown: the whole arena (wall included), or the box around every robot, the nest
-    and the food over all ``frames`` (one box for a whole animation, so it does not jump)."""
-    arena = scenario.world.circle_radius
-    whole = Bounds(0.0, 0.0, arena * 1.04)
+    """The square shown: the arena's bounding box (wall included), or the box around every robot,
+    the nest and the food sources over all ``frames`` (one box for a whole animation, so it does
+    not jump)."""
+    first = frames[0].food if frames else np.zeros((0, 2))
+    whole = Bounds(*scene_of(scenario.world, first).shown_square())
     if Extent(extent) is Extent.arena or not frames:
         return whole
-    nest, food_r = scenario.world.nest.radius, scenario.world.sources[0].radius
     reach = 2.0 * scenario.swarm.body_radius
-    lo = np.array([-nest, -nest])
-    hi = np.array([nest, nest])
+    nx, ny, nr = scene_of(scenario.world, first).nest
+    lo = np.array([nx - nr, ny - nr])
+    hi = np.array([nx + nr, ny + nr])
     for frame in frames:
-        lo = np.minimum(lo, frame.food - food_r)
-        hi = np.maximum(hi, frame.food + food_r)
+        for source in scene_of(scenario.world, frame.food).sources:
+            lo = np.minimum(lo, [source.x - source.radius, source.y - source.radius])
+            hi = np.maximum(hi, [source.x + source.radius, source.y + source.radius])
         if frame.n:
             lo = np.minimum(lo, frame.positions.min(axis=0) - reach)
             hi = np.maximum(hi, frame.positions.max(axis=0) + reach)

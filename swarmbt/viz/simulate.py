@@ -1,9 +1,10 @@
 """Running one world of a scenario to the steps a picture shows.
 
 Pictures show one world (one seed). A *view* is the dict of
-:meth:`swarmbt.sim.Simulation.world_view` plus two keys added here: ``seed`` (the world's seed)
-and ``stopped`` (True once the world stopped before its step cap, ``stop.after_found`` steps
-after the food was found; its ``step`` is then the step it stopped at). The view is the
+:meth:`swarmbt.sim.Simulation.world_view` plus keys added here: ``links`` (the pairs of robots
+that heard each other at the step), ``seed`` (the world's seed) and ``stopped`` (True once the
+world stopped before its step cap, ``stop.after_found`` steps after the food was found; its
+``step`` is then the step it stopped at). The view is the
 global, omniscient state of the world, for pictures only -- robots never see it.
 
 This module needs no plotting library.
@@ -13,6 +14,9 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from swarmbt.scenario.loader import LoadedScenario
 from swarmbt.sim import Simulation
@@ -31,9 +35,27 @@ def start(
     return Simulation(loaded.model, loaded.trees, [first], executor=executor, steps=max(1, steps))
 
 
+def heard_links(sim: Simulation, w: int = 0) -> NDArray[np.intp]:
+    """``(k, 2)`` robot pairs ``(i, j)``, ``i < j``, of world ``w`` where one heard the other at the
+    last step taken: the links a message crossed (radio range, loss, faults and, where the world
+    has it, occlusion all applied), read from the step's radio (``sim.last_ctx.radio``), the same
+    way on the dense and the sparse path. Empty before the first step."""
+    ctx = sim.last_ctx
+    if ctx is None:
+        return np.zeros((0, 2), dtype=np.intp)
+    links = ctx.radio.neighbourhood.links
+    lo, hi = int(links.indptr[w * sim.n]), int(links.indptr[(w + 1) * sim.n])
+    a = links.receivers[lo:hi] - w * sim.n
+    b = links.senders[lo:hi] - w * sim.n
+    pairs = np.unique(np.minimum(a, b) * sim.n + np.maximum(a, b))
+    return np.stack([pairs // sim.n, pairs % sim.n], axis=1).astype(np.intp)
+
+
 def view_of(sim: Simulation) -> View:
-    """The current view of the simulation's first world, with ``seed`` and ``stopped`` added."""
+    """The current view of the simulation's first world, with ``seed``, ``stopped`` and ``links``
+    (:func:`heard_links`) added."""
     view = sim.world_view(0)
+    view["links"] = heard_links(sim)
     end = int(sim.end_step[0])
     view["seed"] = int(sim.seeds[0])
     view["stopped"] = bool(sim.done and end < sim.cap)

@@ -2,16 +2,19 @@
 
 The picture (see docs/pictures.md for what every colour means):
 
-* the arena is drawn to scale: the wall is a circle of ``world.arena_radius``, the nest a grey
-  disc at the origin, the food a yellow disc; outside the wall is light grey;
+* the arena is drawn to scale: the wall is the arena's circle, rectangle or polygon
+  (:mod:`swarmbt.viz.scene`), obstacles are dark grey shapes edged like the wall, the nest a grey
+  disc where ``world.nest.at`` puts it, every food source a yellow disc (dashed, unfilled, before
+  the step it ``appears`` at); outside the wall is light grey;
 * each robot is a disc of its true ``body_radius`` -- or of :data:`MIN_ROBOT_PX` pixels when
   that is larger, so robots stay visible in a 10 m arena -- filled with its role colour
   (``color_by="role"``), or with a core in its phase colour and a ring in its role colour
   (``color_by="phase"``);
   a short dark tick points where it is heading, a yellow dot at its front means it carries food,
   and a black ring around it marks a puller;
-* beacons within ``comm_range`` of each other are joined by light blue links (the relay network
-  a gradient travels over);
+* beacons that heard each other at the step are joined by light blue links (the relay network a
+  gradient travels over); a view that does not say what was heard (one made by hand) links the
+  beacons within ``comm_range``;
 * with ``signal``, every robot's value of that blackboard key is written beside it, and with
   ``contours`` the values are also interpolated between robots that can hear each other;
 * the caption gives the scenario, seed, step and the robots per role and per phase.
@@ -37,20 +40,20 @@ from swarmbt.scenario.model import Scenario
 from . import colors
 from .deps import MatplotlibParts, matplotlib_parts, pil_image
 from .frame import (
-    BEACON,
     Bounds,
     ColorBy,
     Extent,
     Frame,
     PictureError,
-    beacon_links,
     bounds_for,
     caption,
     check_signal,
+    drawn_links,
     format_value,
     is_gradient,
     model_of,
 )
+from .scene import Scene, scene_of
 
 if TYPE_CHECKING:
     from PIL.Image import Image
@@ -169,9 +172,8 @@ def draw(
     r = robot_radius(sc, bounds, dpi)
     patches, collections = parts.patches, parts.collections
 
-    arena = sc.world.circle_radius
-    ax.add_patch(patches.Circle((0.0, 0.0), arena, facecolor=colors.ARENA, edgecolor=colors.WALL,
-                                linewidth=_pt(2.0, dpi), zorder=0.5))
+    scene = scene_of(sc.world, frame.food)
+    _arena(ax, scene, dpi, patches)
     if style.contours and style.signal is not None:
         mappable = _contours(ax, frame, style, parts)
         if mappable is not None:
@@ -179,12 +181,22 @@ def draw(
             bar = fig.colorbar(mappable, cax=cax)
             bar.set_label(style.signal, fontsize=8)
             bar.ax.tick_params(labelsize=7)
-    ax.add_patch(patches.Circle((0.0, 0.0), sc.world.nest.radius, facecolor=colors.NEST,
-                                edgecolor=colors.NEST_EDGE, linewidth=_pt(1.0, dpi), zorder=2))
-    ax.add_patch(patches.Circle(tuple(frame.food), sc.world.sources[0].radius, facecolor=colors.FOOD,
-                                edgecolor=colors.FOOD_EDGE, linewidth=_pt(1.0, dpi), zorder=2))
+    for obstacle in scene.obstacles:
+        ax.add_patch(patches.Polygon(obstacle.outline(), closed=True, facecolor=colors.OBSTACLE,
+                                     edgecolor=colors.WALL, linewidth=_pt(1.0, dpi), zorder=1.5))
+    nx, ny, nr = scene.nest
+    ax.add_patch(patches.Circle((nx, ny), nr, facecolor=colors.NEST, edgecolor=colors.NEST_EDGE,
+                                linewidth=_pt(1.0, dpi), zorder=2))
+    for source in scene.sources:
+        if source.present(frame.step):
+            ax.add_patch(patches.Circle((source.x, source.y), source.radius, facecolor=colors.FOOD,
+                                        edgecolor=colors.FOOD_EDGE, linewidth=_pt(1.0, dpi), zorder=2))
+        else:  # not there yet: its place, dashed
+            ax.add_patch(patches.Circle((source.x, source.y), source.radius, facecolor="none",
+                                        edgecolor=colors.FOOD_EDGE, linewidth=_pt(1.0, dpi), linestyle="--",
+                                        zorder=2))
 
-    links = beacon_links(frame.positions, frame.is_role(BEACON), sc.swarm.comm_range)
+    links = drawn_links(frame, sc.swarm.comm_range)
     if len(links):
         ax.add_collection(collections.LineCollection(links, colors=colors.LINK,
                                                      linewidths=_pt(1.2, dpi), zorder=3))
@@ -221,7 +233,7 @@ def draw(
     if style.signal is not None:
         _labels(ax, frame, style, r, parts)
 
-    _legend(fig, frame, style, role_colors, phase_colors, parts)
+    _legend(fig, frame, style, scene, role_colors, phase_colors, parts)
     title = style.title if style.title is not None else f"{sc.name} — step {frame.step}"
     fig.text(AXES_RECT[0] / FIG_SIZE[0], (AXES_RECT[1] + AXES_RECT[3] + 0.1) / FIG_SIZE[1], title,
              fontsize=12, fontweight="bold", va="bottom", ha="left")
@@ -229,6 +241,15 @@ def draw(
     fig.text(AXES_RECT[0] / FIG_SIZE[0], (AXES_RECT[1] - 0.45) / FIG_SIZE[1], "\n".join(lines),
              fontsize=8.5, va="top", ha="left", family="monospace", linespacing=1.35)
     return ax
+
+
+def _arena(ax: Any, scene: Scene, dpi: float, patches: Any) -> None:
+    """The arena's floor and wall: a circle of its radius, or the polygon of its corners."""
+    style = {"facecolor": colors.ARENA, "edgecolor": colors.WALL, "linewidth": _pt(2.0, dpi), "zorder": 0.5}
+    if scene.arena_kind == "circle":
+        ax.add_patch(patches.Circle((0.0, 0.0), scene.arena_radius, **style))
+    else:
+        ax.add_patch(patches.Polygon(np.asarray(scene.corners), closed=True, **style))
 
 
 def _signal_values(frame: Frame, name: str) -> NDArray[np.float64]:
@@ -286,6 +307,7 @@ def _legend(
     fig: Any,
     frame: Frame,
     style: Style,
+    scene: Scene,
     role_colors: Mapping[str, str],
     phase_colors: Mapping[str, str],
     parts: MatplotlibParts,
@@ -304,10 +326,17 @@ def _legend(
         handles += [dot(f"role ring: {name}", "white", color, 2.5) for name, color in role_colors.items()]
     handles.append(dot("puller (black ring)", "none", colors.PULLER, 1.6, 13))
     handles.append(dot("carrying food (dot)", colors.CARRY, colors.CARRY, 0.5, 5))
-    handles.append(Line2D([], [], color=colors.LINK, linewidth=1.5, label="beacon link (in range)"))
+    heard = "heard" if frame.links is not None else "in range"
+    handles.append(Line2D([], [], color=colors.LINK, linewidth=1.5, label=f"beacon link ({heard})"))
     handles.append(dot("nest", colors.NEST, colors.NEST_EDGE, 1.0, 11))
     handles.append(dot("food", colors.FOOD, colors.FOOD_EDGE, 1.0, 11))
+    if any(not s.present(frame.step) for s in scene.sources):
+        handles.append(Line2D([], [], linestyle="none", marker="o", markersize=11, markerfacecolor="none",
+                              markeredgecolor=colors.FOOD_EDGE, markeredgewidth=1.0, label="food to come (dashed)"))
     handles.append(Line2D([], [], color=colors.WALL, linewidth=2.0, label="arena wall"))
+    if style.scenario.world.obstacles:
+        handles.append(Line2D([], [], linestyle="none", marker="s", markersize=9, markerfacecolor=colors.OBSTACLE,
+                              markeredgecolor=colors.WALL, markeredgewidth=1.0, label="obstacle"))
     fig.legend(handles=handles, loc="upper left",
                bbox_to_anchor=(LEGEND_AT[0] / FIG_SIZE[0], LEGEND_AT[1] / FIG_SIZE[1]),
                fontsize=8, frameon=False, handletextpad=0.4, labelspacing=0.7, borderaxespad=0.0)

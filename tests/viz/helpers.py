@@ -24,9 +24,13 @@ def placed(
     values: dict[str, Sequence[float]] | None = None,
     step: int = 12,
 ) -> dict[str, Any]:
-    """A copy of ``base`` with robots placed by hand (as many as ``positions``)."""
+    """A copy of ``base`` with robots placed by hand (as many as ``positions``).
+
+    The copy says nothing of which robots heard each other (no ``links``): pictures of it link the
+    beacons in radio range."""
     n = len(positions)
     view = dict(base)
+    view.pop("links", None)
     view["positions"] = np.asarray(positions, dtype=np.float64)
     view["headings"] = np.zeros(n)
     view["step"] = step

@@ -55,7 +55,7 @@ def test_swarm_extent_holds_robots_nest_and_food_of_every_frame(
     x0, x1 = box.xlim
     y0, y1 = box.ylim
     assert x1 - x0 == pytest.approx(y1 - y0)  # square, so metres are equal both ways
-    food = frames[0].food
+    food = frames[0].food[0]
     for p in [*a["positions"], *b["positions"], food, (0.0, 0.0)]:
         assert x0 < p[0] < x1 and y0 < p[1] < y1
 
