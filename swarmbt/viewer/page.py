@@ -43,8 +43,8 @@ def palette(roles: tuple[str, ...], phases: tuple[str, ...]) -> dict[str, Any]:
     return {
         "role": colors.role_palette(roles), "phase": colors.phase_palette(phases), "outside": colors.OUTSIDE,
         "arena": colors.ARENA, "wall": colors.WALL, "nest": colors.NEST, "nest_edge": colors.NEST_EDGE,
-        "food": colors.FOOD, "food_edge": colors.FOOD_EDGE, "link": colors.LINK, "puller": colors.PULLER,
-        "heading": colors.HEADING, "label": colors.LABEL,
+        "food": colors.FOOD, "food_edge": colors.FOOD_EDGE, "link": colors.LINK, "obstacle": colors.OBSTACLE,
+        "puller": colors.PULLER, "heading": colors.HEADING, "label": colors.LABEL,
     }
 
 

@@ -1,10 +1,12 @@
 """Running one world and keeping the frames a viewer shows.
 
-A frame is the world at a step: every robot's position, heading, blackboard (every key) and, for
-steps after the start, the phase whose tree it ticked and that tree's node statuses. Frames are
+A frame is the world at a step: every robot's position, heading, blackboard (every key), the pairs
+of robots that heard each other at that step and, for steps after the start, the phase whose tree
+it ticked and that tree's node statuses. Frames are
 kept at steps 0, K, 2K, … up to the step the world stopped at. Trees and blackboards come from a
 :class:`~swarmbt.tracing.record.TraceRecorder` of every robot at the same stride (what each robot
-heard is left out), positions from an observer; both only read, so the world runs as
+heard is left out), positions and the heard links (:func:`swarmbt.viz.simulate.heard_links`,
+from the step's radio) from an observer; both only read, so the world runs as
 ``swarmbt run --seed S --steps N`` runs it.
 """
 
@@ -19,6 +21,8 @@ from numpy.typing import NDArray
 
 from swarmbt.tracing.nodes import NodeRow
 from swarmbt.tracing.record import TraceRecorder
+from swarmbt.viz.scene import Scene, scene_of
+from swarmbt.viz.simulate import heard_links
 
 if TYPE_CHECKING:
     from swarmbt.scenario.loader import LoadedScenario
@@ -33,10 +37,8 @@ class Recording:
 
     scenario: str
     seed: int
-    arena_radius: float
-    nest_radius: float
-    food: tuple[float, float]
-    food_radius: float
+    scene: Scene
+    """The arena, obstacles, nest and food sources (the food where the simulation put it)."""
     comm_range: float
     body_radius: float
     roles: tuple[str, ...]
@@ -46,6 +48,7 @@ class Recording:
     tables: list[list[NodeRow]]
     """The nodes of each phase's tree, pre-order."""
     gradients: list[str]
+    floods: list[str]
     steps: NDArray[np.int64]
     x: NDArray[np.float64]
     y: NDArray[np.float64]
@@ -56,6 +59,9 @@ class Recording:
     """(frames, robots, nodes of the largest tree): status codes, INVALID past a smaller tree's end."""
     blackboard: dict[str, np.ndarray] = field(default_factory=dict)
     """Key -> (frames, robots)."""
+    links: list[NDArray[np.intp]] = field(default_factory=list)
+    """Per frame, the (k, 2) pairs ``i < j`` of robots where one heard the other at the frame's step
+    (none at step 0)."""
     stopped: int = 0
     """The step the world stopped at."""
 
@@ -75,6 +81,7 @@ def record_world(loaded: LoadedScenario, *, seed: int | None = None, steps: int 
     trace = TraceRecorder(range(n), first=every, last=cap, every=every, heard=False)
     trace.attach(sim)
     poses: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = []
+    links: list[NDArray[np.intp]] = []
     start_bb: dict[str, np.ndarray] = {}
 
     def observe(s: Simulation) -> None:
@@ -83,16 +90,17 @@ def record_world(loaded: LoadedScenario, *, seed: int | None = None, steps: int 
             start_bb.update({k: s.bb[k][:n].copy() for k in s.bb})
         if t % every == 0 and s.end_step[0] == t:
             poses.append((s.pos[0].copy(), s.heading[0].copy()))
+            links.append(heard_links(s) if t > 0 else np.zeros((0, 2), dtype=np.intp))
         if progress is not None:
             progress(t, cap)
 
     sim.observe(observe)
     sim.run()
-    return _assemble(sim, trace, poses, start_bb, every)
+    return _assemble(sim, trace, poses, links, start_bb, every)
 
 
 def _assemble(sim: Simulation, trace: TraceRecorder, poses: list[tuple[NDArray[np.float64], NDArray[np.float64]]],
-              start_bb: dict[str, np.ndarray], every: int) -> Recording:
+              links: list[NDArray[np.intp]], start_bb: dict[str, np.ndarray], every: int) -> Recording:
     n = sim.n
     frames = len(poses)
     assert len(trace.ticks) == frames - 1, (len(trace.ticks), frames)
@@ -109,15 +117,13 @@ def _assemble(sim: Simulation, trace: TraceRecorder, poses: list[tuple[NDArray[n
         for k, v in tick.blackboard.items():
             bb[k][f] = v
     sc = sim.scenario
-    food = sim.food[0]
     return Recording(
-        scenario=sc.name, seed=int(sim.seeds[0]), arena_radius=sc.world.circle_radius,
-        nest_radius=sc.world.nest.radius, food=(float(food[0]), float(food[1])), food_radius=sc.world.sources[0].radius,
+        scenario=sc.name, seed=int(sim.seeds[0]), scene=scene_of(sc.world, sim.food[0]),
         comm_range=sc.swarm.comm_range, body_radius=sc.swarm.body_radius, roles=tuple(sc.swarm.roles),
         phases=tuple(sim.machine.names), trees=list(sim.machine.trees), tables=trace.tables,
-        gradients=[g.name for g in sim.signals.gradients],
+        gradients=[g.name for g in sim.signals.gradients], floods=[f.name for f in sim.signals.floods],
         steps=np.arange(frames, dtype=np.int64) * every,
         x=np.stack([p[:, 0] for p, _ in poses]), y=np.stack([p[:, 1] for p, _ in poses]),
         heading=np.stack([h for _, h in poses]), ticked=ticked, status=status, blackboard=bb,
-        stopped=int(sim.end_step[0]),
+        links=links, stopped=int(sim.end_step[0]),
     )

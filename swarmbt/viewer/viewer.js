@@ -6,8 +6,7 @@ const STATUS = ["INVALID", "SUCCESS", "FAILURE", "RUNNING"];
 const SYMBOL = ["-", "✓", "✕", "*"]; // py_trees' own status symbols
 const TYPES = { int8: Int8Array, uint8: Uint8Array, int16: Int16Array, uint16: Uint16Array,
   int32: Int32Array, uint32: Uint32Array, float32: Float32Array, float64: Float64Array };
-const SIZE = 720;    // canvas side, CSS pixels
-const MARGIN = 1.04; // the arena's radius plus its wall, as the snapshot pictures show it
+const SIZE = 720;    // canvas side, CSS pixels; it shows doc.world.shown, the square around the arena's box
 
 async function inflate(base64) {
   const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
@@ -37,6 +36,11 @@ async function load() {
   const columns = await Promise.all(keys.map((k) => unpack(doc.blackboard[k])));
   doc.blackboard = Object.fromEntries(keys.map((k, i) => [k, columns[i]]));
   doc.frames = doc.steps.frames;
+  // the pairs heard at each frame's step: frame f's are entries start[f] .. start[f + 1] of a and b
+  const [count, a, b] = await Promise.all([doc.links.count, doc.links.a, doc.links.b].map(unpack));
+  const start = [0];
+  for (let f = 0; f < doc.frames; f++) start.push(start[f] + count.at(f));
+  doc.links = { start, a, b };
   return doc;
 }
 
@@ -60,13 +64,53 @@ class Viewer {
     this.canvas.style.width = this.canvas.style.height = `${SIZE}px`;
     this.ctx = this.canvas.getContext("2d");
     this.ctx.scale(ratio, ratio);
-    this.scale = SIZE / 2 / (doc.world.arena_radius * MARGIN);
+    const shown = doc.world.shown;
+    this.scale = SIZE / 2 / shown.half;
+    this.centre = [shown.x, shown.y];
     this.canvas.dataset.scale = String(this.scale);
+    this.canvas.dataset.centre = `${shown.x},${shown.y}`;
+    this.drawnLinks = [];
     this.bindControls();
+    this.legend();
     this.show(0);
   }
 
-  toCanvas(x, y) { return [SIZE / 2 + x * this.scale, SIZE / 2 - y * this.scale]; }
+  toCanvas(x, y) {
+    return [SIZE / 2 + (x - this.centre[0]) * this.scale, SIZE / 2 - (y - this.centre[1]) * this.scale];
+  }
+
+  // The pairs [i, j] (i < j) of robots where one heard the other at frame f's step.
+  heardLinks(f) {
+    const { start, a, b } = this.doc.links;
+    const out = [];
+    for (let k = start[f]; k < start[f + 1]; k++) out.push([a.at(k), b.at(k)]);
+    return out;
+  }
+
+  // What each swatch of the legend means, in the colours the canvas draws with.
+  legend() {
+    const { doc } = this;
+    const c = doc.colors;
+    const list = document.getElementById("legend");
+    const item = (label, style, shape = "") => {
+      const swatch = el("span", { class: `swatch ${shape}`.trim(), style });
+      const li = el("li", { "data-label": label });
+      li.append(swatch, el("span", {}, label));
+      list.append(li);
+    };
+    for (const name of doc.phases) item(`phase: ${name}`, `background:${c.phase[name]}`);
+    for (const name of doc.roles) item(`role: ${name} (ring)`, `border:3px solid ${c.role[name]};background:#fff`);
+    item("puller (black ring)", `border:2px solid ${c.puller}`);
+    item("carrying food (dot)", `background:${c.food};transform:scale(0.6)`);
+    item("heading (tick)", `background:${c.heading}`, "line");
+    item("link heard this step", `background:${c.link}`, "line");
+    item("nest", `background:${c.nest};border:1px solid ${c.nest_edge}`);
+    item("food", `background:${c.food};border:1px solid ${c.food_edge}`);
+    if (doc.world.food.some((s) => s.appears > 0)) item("food to come (dashed)", `border:1px dashed ${c.food_edge}`);
+    if (doc.world.obstacles.length) item("obstacle", `background:${c.obstacle};border:1px solid ${c.wall}`, "square");
+    item("arena wall", `background:${c.wall}`, "line");
+    item("selected robot (dashed ring)", `border:1px dashed ${c.label}`);
+  }
 
   position(f, r) {
     const u = this.doc.position_unit;
@@ -152,25 +196,56 @@ class Viewer {
       if (fill) { ctx.fillStyle = fill; ctx.fill(); }
       if (stroke) { ctx.strokeStyle = stroke; ctx.lineWidth = width; ctx.stroke(); }
     };
-    disc(0, 0, w.arena_radius * this.scale, c.arena, c.wall, 2);
+    const outline = (points) => {
+      ctx.beginPath();
+      points.forEach(([x, y], k) => (k ? ctx.lineTo(...this.toCanvas(x, y)) : ctx.moveTo(...this.toCanvas(x, y))));
+      ctx.closePath();
+    };
+    if (w.arena.kind === "circle") disc(0, 0, w.arena.radius * this.scale, c.arena, c.wall, 2);
+    else {
+      outline(w.arena.corners);
+      ctx.fillStyle = c.arena; ctx.fill();
+      ctx.strokeStyle = c.wall; ctx.lineWidth = 2; ctx.stroke();
+    }
+    for (const o of w.obstacles) {
+      if (o.kind === "circle") { disc(o.at[0], o.at[1], o.radius * this.scale, c.obstacle, c.wall, 1); continue; }
+      if (o.kind === "polygon") {
+        outline(o.points);
+        ctx.fillStyle = c.obstacle; ctx.fill();
+        ctx.strokeStyle = c.wall; ctx.lineWidth = 1; ctx.stroke();
+        continue;
+      }
+      // a segment: a wall of its thickness with round ends, edged in the wall's colour
+      const [a, b] = o.points.map(([x, y]) => this.toCanvas(x, y));
+      ctx.lineCap = "round";
+      for (const [width, colour] of [[o.thickness * this.scale + 2, c.wall], [o.thickness * this.scale, c.obstacle]]) {
+        ctx.strokeStyle = colour; ctx.lineWidth = Math.max(width, 1);
+        ctx.beginPath(); ctx.moveTo(...a); ctx.lineTo(...b); ctx.stroke();
+      }
+      ctx.lineCap = "butt";
+    }
     disc(w.nest.x, w.nest.y, w.nest.radius * this.scale, c.nest, c.nest_edge);
-    disc(w.food.x, w.food.y, Math.max(w.food.radius * this.scale, 3), c.food, c.food_edge);
+    const step = doc.steps.at(f);
+    for (const s of w.food) {
+      const r = Math.max(s.radius * this.scale, 3);
+      if (step >= s.appears) disc(s.x, s.y, r, c.food, c.food_edge);
+      else { ctx.setLineDash([3, 2]); disc(s.x, s.y, r, null, c.food_edge, 1); ctx.setLineDash([]); }
+    }
     const n = doc.robots;
     const at = [...Array(n).keys()].map((r) => this.position(f, r));
     const role = (r) => this.value("role", f, r);
+    this.drawnLinks = [];
     if (this.links.value !== "none") {
       const beacon = doc.roles.indexOf("beacon");
       ctx.strokeStyle = c.link;
       ctx.lineWidth = 1;
-      for (let i = 0; i < n; i++) {
-        for (let j = i + 1; j < n; j++) {
-          if (this.links.value === "beacons" && (role(i) !== beacon || role(j) !== beacon)) continue;
-          if (Math.hypot(at[i][0] - at[j][0], at[i][1] - at[j][1]) > w.comm_range) continue;
-          ctx.beginPath();
-          ctx.moveTo(...this.toCanvas(...at[i]));
-          ctx.lineTo(...this.toCanvas(...at[j]));
-          ctx.stroke();
-        }
+      for (const [i, j] of this.heardLinks(f)) {
+        if (this.links.value === "beacons" && (role(i) !== beacon || role(j) !== beacon)) continue;
+        this.drawnLinks.push([i, j]);
+        ctx.beginPath();
+        ctx.moveTo(...this.toCanvas(...at[i]));
+        ctx.lineTo(...this.toCanvas(...at[j]));
+        ctx.stroke();
       }
     }
     const rad = this.radius();
@@ -200,6 +275,15 @@ class Viewer {
     }
   }
 
+  // A blackboard value as the panel shows it: phases and roles by name, floods raised or clear.
+  named(key, v) {
+    const { doc } = this;
+    if (key === "phase" && doc.phases[v] !== undefined) return doc.phases[v];
+    if (key === "role" && doc.roles[v] !== undefined) return doc.roles[v];
+    if (doc.floods.includes(key)) return v ? "raised" : "clear";
+    return Number.isInteger(v) ? String(v) : Number.isNaN(v) ? "—" : v.toPrecision(4);
+  }
+
   describe() {
     const { doc, frame: f } = this;
     const step = doc.steps.at(f);
@@ -219,7 +303,7 @@ class Viewer {
     const table = el("table", { class: "blackboard" });
     for (const key of Object.keys(doc.blackboard)) {
       const v = this.value(key, f, r);
-      const shown = Number.isInteger(v) ? String(v) : Number.isNaN(v) ? "—" : v.toPrecision(4);
+      const shown = this.named(key, v);
       const row = el("tr");
       row.append(el("td", {}, key), el("td", {}, shown));
       table.append(row);

@@ -1,5 +1,7 @@
-"""The viewer in headless Chromium: it loads cleanly, plays, shows a robot's tree, and draws the
-robots where the simulation put them. Skipped, with the reason, where there is no Chromium."""
+"""The viewer in headless Chromium: it loads cleanly, plays, shows a robot's tree with names, has a
+legend, draws the robots where the simulation put them and only the links heard at the step, and
+draws a walled world's arena, obstacles, nest and food. Skipped, with the reason, where there is no
+Chromium."""
 
 from __future__ import annotations
 
@@ -99,8 +101,46 @@ def test_clicking_a_robot_shows_its_tree(page: Any) -> None:
     assert [line.strip() for line in lines] == [f"{n['name']} [{symbols[n['status']]}]" for n in record["tree"]]
     cells = page.locator("#robot table.blackboard td").all_text_contents()
     shown = dict(zip(cells[::2], cells[1::2], strict=True))
-    assert shown["role"] == str(record["blackboard"]["role"])
+    roles = swarmbt.load(ADAPTIVE).model.swarm.roles
+    assert shown["role"] == roles[record["blackboard"]["role"]]  # names where the blackboard holds codes
+    assert shown["phase"] == "gradient"
+    assert shown["sweeping"] == ("raised" if record["blackboard"]["sweeping"] else "clear")
+    assert shown["give_up"] == ("raised" if record["blackboard"]["give_up"] else "clear")
     assert shown["nest_gradient"] == str(record["blackboard"]["nest_gradient"])
+
+
+def test_the_legend_names_what_the_canvas_draws(page: Any) -> None:
+    labels = page.locator("#legend li").evaluate_all("items => items.map(i => i.dataset.label)")
+    for label in ("phase: gradient", "phase: sweeper", "phase: random_walk", "role: walker (ring)",
+                  "role: beacon (ring)", "puller (black ring)", "carrying food (dot)", "link heard this step",
+                  "nest", "food", "arena wall"):
+        assert label in labels
+    assert "obstacle" not in labels  # the adaptive world has none
+    swatch = page.locator('#legend li[data-label="phase: gradient"] .swatch').evaluate(
+        "s => getComputedStyle(s).backgroundColor")
+    assert swatch == "rgb({}, {}, {})".format(*colors.hex_to_rgb(colors.PHASE_COLORS["gradient"]))
+
+
+def test_the_links_drawn_are_the_links_heard(page: Any) -> None:
+    sim = start(swarmbt.load(ADAPTIVE), seed=SEED, steps=STEPS)
+    roles = swarmbt.load(ADAPTIVE).model.swarm.roles
+    page.locator("#links").select_option("all")
+    checked = 0
+    for step in (2, 40, 120):
+        view = run_to(sim, step)
+        heard = {tuple(p) for p in view["links"].tolist()}
+        go_to(page, step // EVERY)
+        drawn = {tuple(p) for p in page.evaluate("window.swarmbtViewer.drawnLinks")}
+        assert drawn == heard, step
+        # "beacons": the heard pairs of two beacons, not every beacon pair in range
+        page.locator("#links").select_option("beacons")
+        beacon = roles.index("beacon")
+        role = view["blackboard"]["role"]
+        drawn = {tuple(p) for p in page.evaluate("window.swarmbtViewer.drawnLinks")}
+        assert drawn == {(i, j) for i, j in heard if role[i] == beacon and role[j] == beacon}, step
+        page.locator("#links").select_option("all")
+        checked += len(heard)
+    assert checked > 0
 
 
 def test_the_robots_are_drawn_where_the_simulation_put_them(page: Any) -> None:
@@ -123,3 +163,41 @@ def test_the_robots_are_drawn_where_the_simulation_put_them(page: Any) -> None:
         checked += 1
     assert checked >= 8
     page.locator("#links").select_option("beacons")
+
+
+def test_a_walled_world_is_drawn_with_its_arena_obstacles_nest_and_food(tmp_path: Path) -> None:
+    from playwright.sync_api import sync_playwright
+
+    from swarmbt.viewer.encode import encode
+    from swarmbt.viewer.page import palette, render_page
+
+    from .test_view_page import walled_recording
+
+    rec = walled_recording()
+    out = tmp_path / "walled.html"
+    out.write_text(render_page(encode(rec, colors=palette(rec.roles, rec.phases))), encoding="utf-8")
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=chromium_path(), args=list(LAUNCH_ARGS))
+        tab = browser.new_page(viewport={"width": 1300, "height": 900}, device_scale_factor=1)
+        errors: list[str] = []
+        tab.on("pageerror", lambda e: errors.append(str(e)))
+        tab.goto(out.as_uri())
+        tab.wait_for_selector("body[data-ready=true]", timeout=20_000)
+        tab.locator("#links").select_option("none")
+        pixels = canvas_pixels(tab)
+        labels = tab.locator("#legend li").evaluate_all("items => items.map(i => i.dataset.label)")
+        browser.close()
+    assert errors == []
+    assert "obstacle" in labels and "food to come (dashed)" in labels
+    scale = SIZE / 2 / (3.0 * 1.04)  # the rectangle's longer half-side, plus the margin
+
+    def at(x: float, y: float) -> tuple[int, ...]:
+        col, row = int(SIZE / 2 + x * scale), int(SIZE / 2 - y * scale)
+        return tuple(int(v) for v in pixels[row, col])
+
+    rgb = {name: colors.hex_to_rgb(getattr(colors, name)) for name in ("OBSTACLE", "NEST", "FOOD", "ARENA", "OUTSIDE")}
+    for centre in [(-2.0, 1.0), (1.5, 1.5), (-1.5, -1.2)]:  # polygon, segment, circle
+        assert at(*centre) == rgb["OBSTACLE"], centre
+    assert at(1.0, -0.62) == rgb["NEST"]  # the nest, off the centre
+    assert at(2.2, 0.4) == rgb["FOOD"] and at(-0.6, 1.5) == rgb["ARENA"]  # source 1 comes at step 50
+    assert at(2.9, -1.9) == rgb["ARENA"] and at(3.07, 0.0) == rgb["OUTSIDE"] and at(0.0, 2.07) == rgb["OUTSIDE"]

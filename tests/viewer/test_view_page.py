@@ -112,3 +112,55 @@ def test_the_default_stride_keeps_a_page_to_ten_thousand_frames() -> None:
     from swarmbt.viewer.page import default_every
 
     assert [default_every(s) for s in (1, 600, 10_000, 10_001, 17_000, 40_000)] == [1, 1, 1, 2, 2, 4]
+
+
+WALLED = ROOT / "tests" / "viz" / "walled.yaml"
+SMALL = ROOT / "tests" / "viz" / "small.yaml"
+
+
+def walled_recording() -> Any:
+    """A small world's frames in the walled world's scene (a rectangle arena the robots' 2 m circle
+    fits inside, three obstacles, the nest off the centre, two sources), made by hand: the pictures
+    need no physics of walls to be checked."""
+    from dataclasses import replace
+
+    from swarmbt.viz.scene import scene_of
+
+    rec = record_world(swarmbt.load(SMALL), steps=12, every=3)
+    return replace(rec, scene=scene_of(swarmbt.load(WALLED).model.world, (2.2, 0.4)))
+
+
+def test_the_page_data_carries_the_arena_obstacles_nest_and_food() -> None:
+    rec = walled_recording()
+    world = encode(rec, colors={})["world"]
+    assert world["arena"] == {"kind": "rectangle", "radius": 0.0,
+                              "corners": [[-3.0, -2.0], [3.0, -2.0], [3.0, 2.0], [-3.0, 2.0]]}
+    assert [o["kind"] for o in world["obstacles"]] == ["polygon", "segment", "circle"]
+    assert world["obstacles"][1]["points"] == [[0.5, 1.5], [2.5, 1.5]] and world["obstacles"][1]["thickness"] == 0.12
+    assert world["obstacles"][2]["at"] == [-1.5, -1.2] and world["obstacles"][2]["radius"] == 0.3
+    assert world["nest"] == {"x": 1.0, "y": -0.5, "radius": 0.2}
+    assert [(f["x"], f["y"], f["appears"]) for f in world["food"]] == [(2.2, 0.4, 0), (-0.6, 1.5, 50)]
+    assert world["shown"] == {"x": 0.0, "y": 0.0, "half": pytest.approx(3.0 * 1.04)}
+
+
+def test_positions_are_in_units_of_the_arena_reach_and_round_trip() -> None:
+    rec = walled_recording()
+    doc = encode(rec, colors={})
+    unit = doc["position_unit"]
+    assert unit == 3.0 / 32000  # the rectangle reaches 3 m from the origin along x
+    assert np.abs(unpack(doc["x"]) * unit - rec.x).max() <= unit / 2 + 1e-12
+    assert np.abs(unpack(doc["y"]) * unit - rec.y).max() <= unit / 2 + 1e-12
+    circle = encode(record_world(swarmbt.load(SMALL), steps=3), colors={})
+    assert circle["position_unit"] == 2.0 / 32000  # a circle: its radius, as before
+
+
+def test_the_heard_links_decode_frame_by_frame(recording: Any) -> None:
+    doc = encode(recording, colors={})
+    counts = unpack(doc["links"]["count"])[:, 0]
+    a, b = unpack(doc["links"]["a"])[:, 0], unpack(doc["links"]["b"])[:, 0]
+    assert list(counts) == [len(f) for f in recording.links] and counts[0] == 0  # nothing heard at step 0
+    ends = np.cumsum(counts)
+    for f, frame in enumerate(recording.links):
+        got = np.stack([a[ends[f] - counts[f]: ends[f]], b[ends[f] - counts[f]: ends[f]]], axis=1)
+        assert np.array_equal(got, frame)
+    assert counts.sum() > 0 and (a < b).all()
