@@ -165,9 +165,7 @@ def test_the_robots_are_drawn_where_the_simulation_put_them(page: Any) -> None:
     page.locator("#links").select_option("beacons")
 
 
-def test_a_walled_world_is_drawn_with_its_arena_obstacles_nest_and_food(tmp_path: Path) -> None:
-    from playwright.sync_api import sync_playwright
-
+def test_a_walled_world_is_drawn_with_its_arena_obstacles_nest_and_food(tmp_path: Path, page: Any) -> None:
     from swarmbt.viewer.encode import encode
     from swarmbt.viewer.page import palette, render_page
 
@@ -176,17 +174,15 @@ def test_a_walled_world_is_drawn_with_its_arena_obstacles_nest_and_food(tmp_path
     rec = walled_recording()
     out = tmp_path / "walled.html"
     out.write_text(render_page(encode(rec, colors=palette(rec.roles, rec.phases))), encoding="utf-8")
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=chromium_path(), args=list(LAUNCH_ARGS))
-        tab = browser.new_page(viewport={"width": 1300, "height": 900}, device_scale_factor=1)
-        errors: list[str] = []
-        tab.on("pageerror", lambda e: errors.append(str(e)))
-        tab.goto(out.as_uri())
-        tab.wait_for_selector("body[data-ready=true]", timeout=20_000)
-        tab.locator("#links").select_option("none")
-        pixels = canvas_pixels(tab)
-        labels = tab.locator("#legend li").evaluate_all("items => items.map(i => i.dataset.label)")
-        browser.close()
+    tab = page.context.browser.new_page(viewport={"width": 1300, "height": 900}, device_scale_factor=1)
+    errors: list[str] = []
+    tab.on("pageerror", lambda e: errors.append(str(e)))
+    tab.goto(out.as_uri())
+    tab.wait_for_selector("body[data-ready=true]", timeout=20_000)
+    tab.locator("#links").select_option("none")
+    pixels = canvas_pixels(tab)
+    labels = tab.locator("#legend li").evaluate_all("items => items.map(i => i.dataset.label)")
+    tab.close()
     assert errors == []
     assert "obstacle" in labels and "food to come (dashed)" in labels
     scale = SIZE / 2 / (3.0 * 1.04)  # the rectangle's longer half-side, plus the margin
