@@ -32,7 +32,7 @@ def main() -> None:
     write_view(swarmbt.load(SCENARIO), page_file, steps=400)
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=chromium_path(), args=list(LAUNCH_ARGS))
-        tab = browser.new_page(viewport={"width": 1240, "height": 800}, device_scale_factor=1)
+        tab = browser.new_page(viewport={"width": 1240, "height": 880}, device_scale_factor=1)
         tab.goto(page_file.as_uri())
         tab.wait_for_selector("body[data-ready=true]")
         tab.locator("#frame").fill(str(STEP))
