@@ -73,6 +73,26 @@ class Viewer {
     this.bindControls();
     this.legend();
     this.show(0);
+    this.openAt(window.location.hash);
+    window.addEventListener("hashchange", () => this.openAt(window.location.hash));
+  }
+
+  // The frame whose step is the latest at or before `step` (frames are every K steps).
+  frameOf(step) {
+    let best = 0;
+    for (let f = 0; f < this.doc.frames; f++) if (this.doc.steps.at(f) <= step) best = f;
+    return best;
+  }
+
+  // `#step=K&robot=R` (either part alone too) opens the page at that step with that robot chosen,
+  // so a link can point someone at the moment that matters.
+  openAt(hash) {
+    const params = new URLSearchParams(String(hash || "").replace(/^#/, ""));
+    const robot = Number.parseInt(params.get("robot") ?? "", 10);
+    if (Number.isInteger(robot) && robot >= 0 && robot < this.doc.robots) this.selected = robot;
+    const step = Number.parseInt(params.get("step") ?? "", 10);
+    if (Number.isInteger(step)) this.show(this.frameOf(step));
+    else this.show(this.frame);
   }
 
   toCanvas(x, y) {

@@ -197,3 +197,16 @@ def test_a_walled_world_is_drawn_with_its_arena_obstacles_nest_and_food(tmp_path
     assert at(1.0, -0.62) == rgb["NEST"]  # the nest, off the centre
     assert at(2.2, 0.4) == rgb["FOOD"] and at(-0.6, 1.5) == rgb["ARENA"]  # source 1 comes at step 50
     assert at(2.9, -1.9) == rgb["ARENA"] and at(3.07, 0.0) == rgb["OUTSIDE"] and at(0.0, 2.07) == rgb["OUTSIDE"]
+
+
+def test_the_address_opens_the_page_at_a_step_with_a_robot_chosen(page: Any) -> None:
+    url = page.url.split("#")[0]
+    page.goto(f"{url}#step=101&robot=4")
+    page.wait_for_selector("body[data-ready=true]", timeout=20_000)
+    page.wait_for_function("document.querySelector('#robot h2') !== null")
+    assert "step 100" in page.locator("#caption").text_content()  # the last frame at or before it
+    assert page.locator("#robot h2").text_content().startswith("robot 4 · step 100")
+    page.evaluate("window.location.hash = '#step=20'")
+    page.wait_for_function("document.querySelector('#caption').textContent.includes('step 20 ')")
+    assert page.locator("#robot h2").text_content().startswith("robot 4 · step 20")
+    assert page.problems == []
