@@ -25,6 +25,7 @@ from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.phases import PhaseMachine
 from swarmbt.results import RunReport, RunResult
 from swarmbt.scenario.model import Scenario
+from swarmbt.world.arena import Arena, Contacts
 from swarmbt.world.faults import Faults, FaultState
 from swarmbt.world.geometry import NearPairs, near_pairs, pairwise
 from swarmbt.world.layout import food_positions, pullers_of, start_poses
@@ -33,7 +34,7 @@ from swarmbt.world.motion import governor, unicycle
 from swarmbt.world.neighbours import DENSE_UP_TO, find_neighbours
 from swarmbt.world.physics import Physics
 from swarmbt.world.radio import SparseRadio, add_noise, hear, hear_pairs
-from swarmbt.world.senses import sense
+from swarmbt.world.senses import OBSTACLE_GAP, sense
 from swarmbt.world.settling import Settling
 from swarmbt.world.signals import SignalLayer
 
@@ -129,11 +130,21 @@ class Simulation:
 
         self.food = food_positions(scenario, self.seeds)
         self.pos, self.heading = start_poses(scenario, self.seeds)
+        sw = scenario.swarm
+        self.arena: Arena | None = None
+        """The obstacles and the non-circular wall (``None`` in a world of only a circular wall)."""
+        if scenario.world.obstacles or scenario.world.arena_kind != "circle":
+            reach = max((1.0 + OBSTACLE_GAP) * sw.body_radius, sw.body_radius + sw.max_speed)
+            self.arena = Arena(scenario.world, reach)
+        self.circle_radius: float | None = (
+            scenario.world.circle_radius if scenario.world.arena_kind == "circle" else None
+        )
         self.physics = Physics(
             self.pos,
-            arena_radius=scenario.world.circle_radius,
-            body_radius=scenario.swarm.body_radius,
-            substeps=scenario.swarm.substeps,
+            arena_radius=self.circle_radius,
+            body_radius=sw.body_radius,
+            substeps=sw.substeps,
+            capsules=self.arena.caps if self.arena is not None else None,
         )
         self.signals = SignalLayer(scenario)
         self.machine = PhaseMachine.from_scenario(scenario)
@@ -230,10 +241,12 @@ class Simulation:
             sin_all, cos_all = pmath.sincos(self.heading)
         cos_sin = (cos_all, sin_all) if full else (cos_all[act], sin_all[act])
         near: NearPairs
+        # robots near an obstacle or a non-circular wall: found once, for the senses and the governor
+        contacts: Contacts | None = self.arena.contacts(pos_a) if self.arena is not None else None
         if self.sparse:
             links = find_neighbours(pos_a, max(sw.comm_range, self.near_range), method="grid")
             near = links.near_pairs(self.near_range)
-            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act])
+            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act], contacts)
             # 2. hear
             radio: Radio = hear_pairs(
                 links, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act], step=t,
@@ -245,7 +258,7 @@ class Simulation:
         else:
             pairs = pairwise(pos_a, head_a, self.near_range, cos_sin)
             near = near_pairs(pairs)
-            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act])
+            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act], contacts)
             # 2. hear
             radio = hear(pairs, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act],
                          step=t, messages=self.messages, world_of=self.world_of[: len(act) * self.n],
@@ -297,12 +310,13 @@ class Simulation:
         # being unchanged until then) the next step's senses
         sin_h, cos_h = pmath.sincos(self.heading)
         self._heading_cos_sin = (self.heading, cos_h, sin_h)
-        limits = {"body_radius": sw.body_radius, "arena_radius": self.scenario.world.circle_radius,
-                  "max_speed": sw.max_speed}
+        limits = {"body_radius": sw.body_radius, "max_speed": sw.max_speed}
+        wall = self.circle_radius
         if full:
-            speed = governor(speed, (cos_h, sin_h), pos_a, near, **limits)
+            speed = governor(speed, (cos_h, sin_h), pos_a, near, arena_radius=wall, contacts=contacts, **limits)
         else:
-            speed[act] = governor(speed[act], (cos_h[act], sin_h[act]), pos_a, near, **limits)
+            speed[act] = governor(speed[act], (cos_h[act], sin_h[act]), pos_a, near, arena_radius=wall,
+                                  contacts=contacts, **limits)
         vel = np.stack([speed * cos_h, speed * sin_h], axis=2)
         self.physics.step(vel, self.active, self.pos)
         # 7. broadcast

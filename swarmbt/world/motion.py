@@ -7,7 +7,8 @@ it now faces that direction. A robot asked to go backwards turns on the spot.
 
 Below every tree sits a reflex, as on real swarm robots whose firmware stops the wheels when the
 proximity sensors fire: :func:`governor` caps each robot's forward speed so that it cannot close
-more than half the gap to any body in front of it, or more than the gap to the wall, in one step.
+more than half the gap to any body in front of it, or more than the gap to the wall or to an obstacle,
+in one step.
 It uses only what the robot's own proximity sensors measure (the range and direction of bodies
 within a few centimetres), and it keeps bodies from overlapping far better than discrete contact
 detection alone could at 1 s steps.
@@ -21,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath
+from swarmbt.world.arena import Contacts
 from swarmbt.world.geometry import NearPairs
 
 
@@ -68,14 +70,17 @@ def governor(
     near: NearPairs,
     *,
     body_radius: float,
-    arena_radius: float,
+    arena_radius: float | None,
     max_speed: float,
+    contacts: Contacts | None = None,
 ) -> NDArray[np.float64]:
-    """Cap forward speeds (worlds, n) so no robot drives into a body ahead or into the wall.
+    """Cap forward speeds (worlds, n) so no robot drives into a body ahead, the wall or an obstacle.
 
     ``cos_sin`` holds the cosines and sines of the headings the robots will drive along. Needs
     ``near`` to hold every pair closer than 3 body radii + 2 × max_speed (from the dense or the
-    sparse geometry: the same pairs and bits either way).
+    sparse geometry: the same pairs and bits either way). ``arena_radius``: the circular wall's, or
+    ``None`` when the wall is among the ``contacts`` (every robot whose centre lies within a body
+    radius + max_speed of an obstacle's or a non-circular wall's surface, at the positions ``pos``).
     """
     if near.near_range < 3.0 * body_radius + 2.0 * max_speed:
         raise ValueError("near_range too short for the motion governor")
@@ -89,8 +94,20 @@ def governor(
         ahead = closing > 1e-9
         limit = gap[ahead] / (2.0 * closing[ahead])
         np.minimum.at(cap, (w[ahead], i[ahead]), limit)
-    d = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)
-    outward = (cos_h * pos[:, :, 0] + sin_h * pos[:, :, 1]) / np.where(d > 0, d, 1.0)
-    wall_gap = np.maximum(arena_radius - body_radius - d, 0.0)
-    cap = np.minimum(cap, np.where(outward > 1e-9, wall_gap / np.where(outward > 1e-9, outward, 1.0), np.inf))
+    if arena_radius is not None:
+        d = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)
+        outward = (cos_h * pos[:, :, 0] + sin_h * pos[:, :, 1]) / np.where(d > 0, d, 1.0)
+        wall_gap = np.maximum(arena_radius - body_radius - d, 0.0)
+        cap = np.minimum(cap, np.where(outward > 1e-9, wall_gap / np.where(outward > 1e-9, outward, 1.0), np.inf))
+    if contacts is not None and len(contacts):
+        if contacts.reach < body_radius + max_speed:
+            raise ValueError("contacts reach too short for the motion governor")
+        # the circle's formula for any convex shape: the gap to its nearest point over the speed
+        # at which the robot closes on that point (the distance to a convex shape shrinks no faster)
+        w, i = contacts.w, contacts.i
+        safe = np.where(contacts.norm > 0, contacts.norm, 1.0)
+        closing = (cos_h[w, i] * contacts.dx + sin_h[w, i] * contacts.dy) / safe
+        gap = np.maximum(contacts.surface - body_radius, 0.0)
+        toward = closing > 1e-9
+        np.minimum.at(cap, (w[toward], i[toward]), gap[toward] / closing[toward])
     return np.minimum(speed, cap)

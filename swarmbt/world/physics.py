@@ -6,15 +6,17 @@ identical whether it runs alone or as one of a hundred. Velocities go in and pos
 bulk through ``pymunk.batch``.
 
 Robots are velocity-controlled discs with infinite moment of inertia: collisions push them but never
-spin them (their heading is the unicycle's, kept outside pymunk). The arena wall is a ring of static
-segments whose inner edge lies on ``arena_radius``.
+spin them (their heading is the unicycle's, kept outside pymunk). A circular arena wall is a ring of
+static segments whose inner edge lies on ``arena_radius``; every other wall and every obstacle is a
+static capsule of :mod:`swarmbt.world.arena` (a pymunk segment with its half-width as radius, or a
+circle for a disc).
 """
 
 from __future__ import annotations
 
 import math
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pymunk
@@ -22,6 +24,9 @@ import pymunk.batch as pb
 from numpy.typing import NDArray
 
 from swarmbt import pmath
+
+if TYPE_CHECKING:
+    from swarmbt.world.arena import Capsules
 
 WALL_SEGMENTS = 192
 WALL_THICKNESS = 0.02
@@ -36,10 +41,13 @@ class Physics:
         self,
         positions: NDArray[np.float64],
         *,
-        arena_radius: float,
+        arena_radius: float | None,
         body_radius: float,
         substeps: int,
+        capsules: Capsules | None = None,
     ) -> None:
+        """``arena_radius``: the circular wall's radius, or ``None`` for an arena whose wall is among
+        the ``capsules`` (the static obstacles of :func:`swarmbt.world.arena.capsules_of`)."""
         self.worlds, self.n, _ = positions.shape
         self.substeps = substeps
         self.body_radius = body_radius
@@ -53,7 +61,7 @@ class Physics:
         slots: list[NDArray[np.intp]] = []  # native body slot of each robot
         records: list[int] = []  # bodies pymunk reports (robots plus the static body)
         for w in range(self.worlds):
-            space, w_slots, w_records = self._make_space(positions[w], arena_radius, body_radius)
+            space, w_slots, w_records = self._make_space(positions[w], arena_radius, body_radius, capsules)
             self.spaces.append(space)
             slots.append(w_slots)
             records.append(w_records)
@@ -91,27 +99,21 @@ class Physics:
         self.floor_seconds += time.perf_counter() - t0
 
     def _make_space(
-        self, positions: NDArray[np.float64], arena_radius: float, body_radius: float
+        self,
+        positions: NDArray[np.float64],
+        arena_radius: float | None,
+        body_radius: float,
+        capsules: Capsules | None = None,
     ) -> tuple[pymunk.Space, NDArray[np.intp], int]:
         space = pymunk.Space()
         space.iterations = 10
         space.damping = 0.0  # velocity comes from the motor force alone (see step)
         space.collision_slop = 0.05 * body_radius
         space.collision_bias = pow(1.0 - 0.5, 60.0)
-        ring = arena_radius + WALL_THICKNESS / 2.0
-        # chord midpoints sit slightly inside the circle; push vertices out so the inner edge never
-        # comes closer than arena_radius
-        ring /= float(pmath.cos(np.pi / WALL_SEGMENTS))
-        for (x0, y0), (x1, y1) in zip(_WALL_CORNERS, np.roll(_WALL_CORNERS, -1, axis=0), strict=True):
-            seg = pymunk.Segment(
-                space.static_body,
-                (ring * float(x0), ring * float(y0)),
-                (ring * float(x1), ring * float(y1)),
-                WALL_THICKNESS / 2.0,
-            )
-            seg.friction = 0.0
-            seg.elasticity = 0.0
-            space.add(seg)
+        if arena_radius is not None:
+            self._add_ring(space, arena_radius)
+        if capsules is not None:
+            self._add_capsules(space, capsules)
         ids = []
         for i in range(positions.shape[0]):
             body = pymunk.Body(1.0, math.inf)
@@ -128,6 +130,40 @@ class Physics:
         slot_of = {int(b): k for k, b in enumerate(native)}
         slots = np.asarray([slot_of[int(b)] for b in ids], dtype=np.intp)
         return space, slots, len(native)
+
+    @staticmethod
+    def _add_ring(space: pymunk.Space, arena_radius: float) -> None:
+        """The circular wall: ``WALL_SEGMENTS`` static segments around the origin."""
+        ring = arena_radius + WALL_THICKNESS / 2.0
+        # chord midpoints sit slightly inside the circle; push vertices out so the inner edge never
+        # comes closer than arena_radius
+        ring /= float(pmath.cos(np.pi / WALL_SEGMENTS))
+        for (x0, y0), (x1, y1) in zip(_WALL_CORNERS, np.roll(_WALL_CORNERS, -1, axis=0), strict=True):
+            seg = pymunk.Segment(
+                space.static_body,
+                (ring * float(x0), ring * float(y0)),
+                (ring * float(x1), ring * float(y1)),
+                WALL_THICKNESS / 2.0,
+            )
+            seg.friction = 0.0
+            seg.elasticity = 0.0
+            space.add(seg)
+
+    @staticmethod
+    def _add_capsules(space: pymunk.Space, caps: Capsules) -> None:
+        """Static obstacles and non-circular walls: a segment per capsule, a circle per disc."""
+        for k in range(len(caps)):
+            a = (float(caps.ax[k]), float(caps.ay[k]))
+            b = (float(caps.bx[k]), float(caps.by[k]))
+            hw = float(caps.hw[k])
+            shape: pymunk.Shape
+            if a == b:
+                shape = pymunk.Circle(space.static_body, hw, offset=a)
+            else:
+                shape = pymunk.Segment(space.static_body, a, b, hw)
+            shape.friction = 0.0
+            shape.elasticity = 0.0
+            space.add(shape)
 
     def positions(self, w: int) -> NDArray[np.float64]:
         """(n, 2) positions of world ``w`` in robot order."""
