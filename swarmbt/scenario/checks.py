@@ -3,7 +3,8 @@
 The pydantic model checks each value on its own; these checks relate values to each other:
 ``phases.initial`` and every switch ``to`` name a phase, every switch condition names a declared
 signal of the right kind, gradient sources and relays name predicates and roles that exist, signal
-names do not shadow a built-in blackboard key, faults name roles and robots that exist, and every
+names do not shadow a built-in blackboard key, faults name roles and robots that exist, the world's
+shapes fit together (:mod:`swarmbt.scenario.world_checks`), and every
 phase's tree resolves -- inline ``trees:`` first, then the shipped library
 ``swarmbt/trees/<name>.yaml`` -- and parses, with each behaviour node checked against the
 scenario's signals, roles and phases. Inline trees that nothing uses are parsed too, so their
@@ -33,6 +34,7 @@ from swarmbt.bt.node import WorldInfo
 from swarmbt.errors import KeyPath, ScenarioError, ScenarioWarning, did_you_mean
 from swarmbt.scenario.explain import combine
 from swarmbt.scenario.model import Condition, PhaseSpec, Scenario, tree_key
+from swarmbt.scenario.world_checks import world_errors
 from swarmbt.scenario.yamlsafe import PositionMap, load_yaml_file
 from swarmbt.world.signals import source_predicates
 
@@ -452,7 +454,7 @@ def check_scenario(
 
     ``positions`` gains the positions of any library tree that was read.
     """
-    errors = _signal_errors(model) + _phase_errors(model) + _fault_errors(model)
+    errors = _signal_errors(model) + _phase_errors(model) + _fault_errors(model) + world_errors(model)
     inline = data.get("trees") or {}
     library = TreeLibrary(inline if isinstance(inline, Mapping) else {}, positions, library_dir)
     notes = [
