@@ -6,6 +6,8 @@ Three families of figures:
   broadcast) for 1 × 20, 100 × 20 and 1 × 1000 robots, next to its floor: the time spent inside
   pymunk's own ``Space.step`` for the same bodies in the same run. The trees are a one-node random
   walk, so decide costs little; ``ratio`` = step / floor.
+* **obstacles** -- ``world_step_ratio_obstacles_100x20``: the whole step of 100 × 20 robots in an
+  arena with 50 obstacle segments over the same step without them (:func:`obstacle_step`).
 * **executors** -- ticks of the paper's trees (every phase tree of the shipped ``gradient``,
   ``sweeper`` and ``adaptive`` scenarios) for every robot, by the batched executor and by the
   py_trees executor, on the same states in the same run (:func:`executor_tree`):
@@ -75,11 +77,27 @@ class _Wander:
         pass
 
 
-def _bench_scenario(robots: int) -> Scenario:
+def bench_obstacles(segments: int) -> list[dict[str, Any]]:
+    """``segments`` wall segments of 0.4 m strewn over the bench's 5 m arena, clear of the start.
+
+    They stand on five rings (1 m to 4.5 m from the nest), turned every way, so that the wandering
+    robots meet them wherever they go."""
+    out: list[dict[str, Any]] = []
+    for k in range(segments):
+        ring = 1.0 + 3.5 * (k % 5) / 4.0
+        angle = 2.0 * np.pi * k / max(segments, 1) + 0.7 * (k % 5)
+        tilt = angle + 0.9 * (k % 3)
+        cx, cy = ring * float(np.cos(angle)), ring * float(np.sin(angle))
+        dx, dy = 0.2 * float(np.cos(tilt)), 0.2 * float(np.sin(tilt))
+        out.append({"segment": ((cx - dx, cy - dy), (cx + dx, cy + dy)), "thickness": 0.02})
+    return out
+
+
+def _bench_scenario(robots: int, obstacles: int = 0) -> Scenario:
     return Scenario.model_validate(
         {
             "name": "bench",
-            "world": {"arena_radius": 5.0, "food": {"distance": 2.0}},
+            "world": {"arena_radius": 5.0, "food": {"distance": 2.0}, "obstacles": bench_obstacles(obstacles)},
             "swarm": {"robots": robots},
             "signals": {
                 "nest_gradient": {"gradient": {"source": "at_nest", "relay": "all"}},
@@ -90,10 +108,13 @@ def _bench_scenario(robots: int) -> Scenario:
     )
 
 
-def world_step(worlds: int, robots: int, *, steps: int = 100, warmup: int = 20) -> dict[str, Any]:
-    """Mean milliseconds per whole step and per pymunk floor, for ``worlds`` × ``robots``."""
+def world_step(
+    worlds: int, robots: int, *, steps: int = 100, warmup: int = 20, obstacles: int = 0
+) -> dict[str, Any]:
+    """Mean milliseconds per whole step and per pymunk floor, for ``worlds`` × ``robots`` (in an arena
+    with ``obstacles`` wall segments, :func:`bench_obstacles`)."""
     factory: Callable[..., Any] = lambda *a, **k: _Wander()  # noqa: E731
-    sim = Simulation(_bench_scenario(robots), {"wander": None}, list(range(worlds)), steps=10**9,
+    sim = Simulation(_bench_scenario(robots, obstacles), {"wander": None}, list(range(worlds)), steps=10**9,
                      runner_factory=factory)
     for _ in range(warmup):
         sim.step()
@@ -111,6 +132,43 @@ def world_step(worlds: int, robots: int, *, steps: int = 100, warmup: int = 20) 
         "step_ms": 1e3 * total / steps,
         "floor_ms": 1e3 * floor / steps,
         "ratio": total / floor if floor > 0 else None,
+    }
+
+
+def obstacle_step(worlds: int, robots: int, segments: int, *, steps: int = 100, warmup: int = 20) -> dict[str, Any]:
+    """The whole step with ``segments`` obstacle segments over the same step without them.
+
+    Both batches (seeds 0, 1, …; the same wandering robots) are built, warmed up, then stepped in
+    turns, ten steps each, so whatever else the machine does meanwhile slows both alike.
+    ``ratio`` = step with obstacles / step without.
+    """
+    factory: Callable[..., Any] = lambda *a, **k: _Wander()  # noqa: E731
+    sims = {
+        label: Simulation(_bench_scenario(robots, count), {"wander": None}, list(range(worlds)), steps=10**9,
+                          runner_factory=factory)
+        for label, count in (("plain", 0), ("obstacles", segments))
+    }
+    for sim in sims.values():
+        for _ in range(warmup):
+            sim.step()
+    seconds = dict.fromkeys(sims, 0.0)
+    done = 0
+    while done < steps:
+        block = min(10, steps - done)
+        for label, sim in sims.items():
+            t0 = time.perf_counter()
+            for _ in range(block):
+                sim.step()
+            seconds[label] += time.perf_counter() - t0
+        done += block
+    return {
+        "worlds": worlds,
+        "robots": robots,
+        "segments": segments,
+        "steps": steps,
+        "step_ms": 1e3 * seconds["obstacles"] / steps,
+        "plain_step_ms": 1e3 * seconds["plain"] / steps,
+        "ratio": seconds["obstacles"] / seconds["plain"],
     }
 
 
@@ -446,6 +504,7 @@ class Settings:
     ticks_large: tuple[int, int] = (40, 5)  # (batched, py_trees) ticks per checkpoint, large batch
     scale: tuple[int, int] = (1000, 10000)  # robots of the one world of each scale figure
     scale_steps: tuple[int, int] = (50, 10)  # timed steps of each
+    obstacles: int = 50  # obstacle segments of ``world_step_ratio_obstacles_100x20``
 
 
 FULL = Settings()
@@ -473,7 +532,7 @@ def run_all(
     s = settings if settings is not None else (QUICK if quick else FULL)
     cases = paper_tree_cases(folder, robots=s.robots, library_dir=library_dir)
     world_sizes = {"1x20": (1, s.robots), "100x20": (s.worlds, s.robots), "1x1000": (1, s.crowd)}
-    count = _Count(progress, 2 * len(cases) * len(set(s.checkpoints)) + len(world_sizes) + len(s.scale))
+    count = _Count(progress, 2 * len(cases) * len(set(s.checkpoints)) + len(world_sizes) + 1 + len(s.scale))
     small = executor_batch(
         cases, 1, checkpoints=s.checkpoints, ticks_batched=s.ticks_small[0], ticks_py_trees=s.ticks_small[1],
         on_tree=lambda case: count.now(f"executors 1 × {s.robots}: {case.tree}"), on_checkpoint=count.done,
@@ -489,6 +548,9 @@ def run_all(
         count.now(f"world step {worlds} × {robots}")
         world[label] = world_step(worlds, robots, steps=world_steps[label])
         count.done()
+    count.now(f"world step {s.worlds} × {s.robots} with {s.obstacles} obstacle segments")
+    obstacles = obstacle_step(s.worlds, s.robots, s.obstacles, steps=steps)
+    count.done()
     scale: dict[str, Any] = {}
     for label, robots, n in zip(("1x1000", "1x10000"), s.scale, s.scale_steps, strict=True):
         count.now(f"scale: one world of {robots} robots")
@@ -510,6 +572,8 @@ def run_all(
         "executor_speedup_1x20": small["speedup"],
         "executor_speedup_100x20": large["speedup"],
         "world_step_ratio_100x20": world["100x20"]["ratio"],
+        "world_step_ratio_obstacles_100x20": obstacles["ratio"],
+        "world_step_obstacles": obstacles,
         "executor": {"1x20": small, "100x20": large},
         "world_step": world,
         "scale": scale,

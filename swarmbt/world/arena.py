@@ -194,6 +194,39 @@ class Arena:
         self.tree = cKDTree(samples) if len(samples) else None
         # the chord between two rim samples is a little shorter than their arc: 1 % and 1 µm spare
         self.query_radius = (self.reach + self.spacing / 2.0 + core_hw) * 1.01 + 1e-6
+        self._build_cells(samples)
+
+    def _build_cells(self, samples: F64) -> None:
+        """A table of square cells over the samples' box (grown by the query radius): each cell
+        lists, ascending, every capsule with a sample within the query radius of any point of the
+        cell. Built once, through the k-d tree (one query per cell centre, the radius grown by half
+        the cell's diagonal); a step then looks each robot's cell up instead of querying the tree."""
+        self.cell_origin = (0.0, 0.0)
+        self.cell_shape = (0, 0)
+        self.cell_size = 1.0
+        self.cell_ptr = np.zeros(1, dtype=np.intp)
+        self.cell_caps = _EMPTY_I
+        if self.tree is None:
+            return
+        q = self.query_radius
+        lo = samples.min(axis=0) - q
+        hi = samples.max(axis=0) + q
+        extent = float(max(hi[0] - lo[0], hi[1] - lo[1]))
+        size = max(q, extent / 1024.0)  # at most about a million cells, however large the arena
+        nx = int(math.ceil(float(hi[0] - lo[0]) / size)) + 1
+        ny = int(math.ceil(float(hi[1] - lo[1]) / size)) + 1
+        cx = float(lo[0]) + size * (np.arange(nx) + 0.5)
+        cy = float(lo[1]) + size * (np.arange(ny) + 0.5)
+        centres = np.stack(np.meshgrid(cx, cy, indexing="ij"), axis=-1).reshape(-1, 2)
+        lists = self.tree.query_ball_point(centres, q + size * 0.7072)  # half a diagonal, and spare
+        per_cell = [np.unique(self.sample_owner[np.asarray(x, dtype=np.intp)]) for x in lists]
+        counts = np.fromiter((len(x) for x in per_cell), dtype=np.intp, count=len(per_cell))
+        self.cell_ptr = np.zeros(len(per_cell) + 1, dtype=np.intp)
+        np.cumsum(counts, out=self.cell_ptr[1:])
+        self.cell_caps = np.concatenate(per_cell).astype(np.intp) if counts.sum() else _EMPTY_I
+        self.cell_origin = (float(lo[0]), float(lo[1]))
+        self.cell_shape = (nx, ny)
+        self.cell_size = size
 
     @property
     def has_capsules(self) -> bool:
@@ -206,19 +239,23 @@ class Arena:
         flat = pos.reshape(-1, 2)
         if self.tree is None or len(flat) == 0:
             return Contacts(self.reach, _EMPTY_I, _EMPTY_I, _EMPTY_I, _EMPTY_F, _EMPTY_F, _EMPTY_F, _EMPTY_F)
-        # robots with no sample within the query radius have no candidate at all: one vectorised
-        # nearest-neighbour query leaves most robots out before any pair is listed
-        dist, _ = self.tree.query(flat, k=1, distance_upper_bound=self.query_radius)
-        near = np.flatnonzero(np.isfinite(dist))
-        if len(near) == 0:
-            return Contacts(self.reach, _EMPTY_I, _EMPTY_I, _EMPTY_I, _EMPTY_F, _EMPTY_F, _EMPTY_F, _EMPTY_F)
-        lists = self.tree.query_ball_point(flat[near], self.query_radius)
-        counts = np.fromiter((len(x) for x in lists), dtype=np.intp, count=len(lists))
-        samples = np.fromiter((s for x in lists for s in x), dtype=np.intp, count=int(counts.sum()))
+        # each robot's cell of the table: its candidates, no library call in the step (a robot off
+        # the table is further than the query radius from every sample: it has none)
+        nx, ny = self.cell_shape
+        gx = np.floor((flat[:, 0] - self.cell_origin[0]) / self.cell_size)
+        gy = np.floor((flat[:, 1] - self.cell_origin[1]) / self.cell_size)
+        inside = (gx >= 0) & (gx < nx) & (gy >= 0) & (gy < ny)
+        cell = np.where(inside, gx * ny + gy, 0.0).astype(np.intp)
+        first = self.cell_ptr[cell]
+        counts = np.where(inside, self.cell_ptr[cell + 1] - first, 0)
+        near = np.flatnonzero(counts)
+        counts = counts[near]
+        total = int(counts.sum())
         rows = np.repeat(near, counts)
-        m = len(self.caps)
-        key = np.unique(rows * m + self.sample_owner[samples])  # sorted: (row, capsule) ascending
-        rows, k = np.divmod(key, m)
+        # position of each pair within its robot's run, then the capsule listed there
+        starts = np.cumsum(counts) - counts
+        offset = np.arange(total, dtype=np.intp) - np.repeat(starts, counts)
+        k = self.cell_caps[np.repeat(first[near], counts) + offset]
         dx, dy, norm, surface = nearest_offsets(flat[rows, 0], flat[rows, 1], self.caps, k)
         keep = surface <= self.reach
         rows, k = rows[keep], k[keep]
