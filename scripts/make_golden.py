@@ -28,6 +28,7 @@ PLAN: dict[str, tuple[int, dict[str, object]]] = {
     "scenarios/adaptive.yaml": (2500, {"world.food.distance": 2.0}),
     "scenarios/gallery/gradient_then_random_walk.yaml": (1500, {}),
     "scenarios/gallery/search_then_recruit.yaml": (1500, {}),
+    "scenarios/gallery/rectangle_corner_nest.yaml": (400, {}),
     "scenarios/gallery/recruit_when_carrying.yaml": (1500, {}),
 }
 

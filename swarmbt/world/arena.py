@@ -17,10 +17,11 @@ over the closing speed toward it never lets a body reach a convex shape in one s
 
 :meth:`Arena.contacts` measures, for the robots near any capsule, the distance from the robot's
 centre to the capsule's surface and the offset to its nearest point, with IEEE basic operations
-only. Which robots are near which capsules is found through a k-d tree
-(:class:`scipy.spatial.cKDTree`) over points sampled along the capsules, queried with a safe margin;
-the tree only proposes candidates, and every kept value comes from the arithmetic here, so results
-never depend on the library's floating point (docs/decisions.md, "Obstacles").
+only. Which robots are near which capsules is looked up in a table of square cells, filled once
+through a k-d tree (:class:`scipy.spatial.cKDTree`) over points sampled along the capsules, with a
+safe margin; the table only proposes candidates, and every kept value comes from the arithmetic
+here, so results never depend on the library's floating point (docs/decisions.md, "Obstacles are
+capsules").
 """
 
 from __future__ import annotations
@@ -213,8 +214,8 @@ class Arena:
         hi = samples.max(axis=0) + q
         extent = float(max(hi[0] - lo[0], hi[1] - lo[1]))
         size = max(q, extent / 1024.0)  # at most about a million cells, however large the arena
-        nx = int(math.ceil(float(hi[0] - lo[0]) / size)) + 1
-        ny = int(math.ceil(float(hi[1] - lo[1]) / size)) + 1
+        nx = math.ceil(float(hi[0] - lo[0]) / size) + 1
+        ny = math.ceil(float(hi[1] - lo[1]) / size) + 1
         cx = float(lo[0]) + size * (np.arange(nx) + 0.5)
         cy = float(lo[1]) + size * (np.arange(ny) + 0.5)
         centres = np.stack(np.meshgrid(cx, cy, indexing="ij"), axis=-1).reshape(-1, 2)
@@ -234,7 +235,7 @@ class Arena:
 
     def contacts(self, pos: F64) -> Contacts:
         """Every (world, robot, capsule) with the robot's centre within ``reach`` of the capsule's
-        surface, for positions (worlds, n, 2); the index proposes, :func:`nearest_offsets` decides."""
+        surface, for positions (worlds, n, 2); the cell table proposes, :func:`nearest_offsets` decides."""
         n = pos.shape[1]
         flat = pos.reshape(-1, 2)
         if self.tree is None or len(flat) == 0:
