@@ -111,3 +111,20 @@ def test_an_installed_wheel_runs_shipped_scenarios_by_name_from_an_empty_folder(
     assert json.loads(own.stdout)["runs"][0]["steps_run"] == 20
     listed = swarmbt("scenarios", "--json")
     assert {"adaptive", "paper", "hoff2010-sweep"} <= {s["name"] for s in json.loads(listed.stdout)["scenarios"]}
+
+
+def test_the_version_is_one_number_the_changelog_heads() -> None:
+    import re
+    from importlib.metadata import version
+
+    from typer.testing import CliRunner
+
+    import swarmbt
+    from swarmbt.cli.app import app
+
+    changelog = (ROOT / "CHANGELOG.md").read_text(encoding="utf-8")
+    releases = re.findall(r"^## (\d+\.\d+\.\d+)\s*$", changelog, re.M)
+    assert releases and releases[0] == swarmbt.__version__, "CHANGELOG.md's first release is the version"
+    assert CliRunner().invoke(app, ["--version"]).output.strip() == f"swarmbt {swarmbt.__version__}"
+    if Path(swarmbt.__file__).resolve().is_relative_to(ROOT):  # installed from this checkout
+        assert version("swarmbt") == swarmbt.__version__, "reinstall: the installed metadata is stale"
