@@ -31,6 +31,7 @@ from swarmbt.world.layout import food_positions, pullers_of, start_poses
 from swarmbt.world.metrics import Metrics
 from swarmbt.world.motion import governor, unicycle
 from swarmbt.world.neighbours import DENSE_UP_TO, find_neighbours
+from swarmbt.world.occlusion import Occlusion
 from swarmbt.world.physics import Physics
 from swarmbt.world.radio import SparseRadio, add_noise, hear, hear_pairs
 from swarmbt.world.senses import sense
@@ -170,6 +171,9 @@ class Simulation:
         self.settling = Settling(self.signals, self.worlds, self.n) if scenario.faults else None
         """How long each gradient takes to settle after robots fail (with faults only)."""
         self.after_found = scenario.stop.after_found
+        sw = scenario.swarm
+        self.occlusion = Occlusion.of_world(scenario.world, sw.comm_range) if sw.occlusion else None
+        """The obstacles and walls that block radio links (``swarm.occlusion``), or ``None``."""
         # pairs this close are what proximity sensing and the motion governor look at
         self.near_range = 3.5 * scenario.swarm.body_radius + 2.0 * scenario.swarm.max_speed
         self.sparse = neighbours == "sparse" or (neighbours == "auto" and self.n > DENSE_UP_TO)
@@ -230,6 +234,7 @@ class Simulation:
             sin_all, cos_all = pmath.sincos(self.heading)
         cos_sin = (cos_all, sin_all) if full else (cos_all[act], sin_all[act])
         near: NearPairs
+        occluded = None if self.occlusion is None else self.occlusion.at(pos_a)
         if self.sparse:
             links = find_neighbours(pos_a, max(sw.comm_range, self.near_range), method="grid")
             near = links.near_pairs(self.near_range)
@@ -238,7 +243,7 @@ class Simulation:
             radio: Radio = hear_pairs(
                 links, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act], step=t,
                 messages=self.messages, world_of=self.world_of, cos=cos_all, sin=sin_all,
-                into=None if full else (act, self.worlds), silent=silent,
+                into=None if full else (act, self.worlds), silent=silent, occluded=occluded,
             )
             if not full:
                 senses = self._scatter_senses(act, senses)
@@ -249,7 +254,7 @@ class Simulation:
             # 2. hear
             radio = hear(pairs, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act],
                          step=t, messages=self.messages, world_of=self.world_of[: len(act) * self.n],
-                         silent=silent)
+                         silent=silent, occluded=occluded)
             if not full:
                 senses, radio = self._scatter(act, senses, radio)
         working = active_rows

@@ -27,6 +27,7 @@ from swarmbt.neighbourhood import Neighbourhood
 from swarmbt.world.geometry import Pairwise, _LazyPairwise, within
 from swarmbt.world.lazy import lazy
 from swarmbt.world.neighbours import Neighbours, from_mask
+from swarmbt.world.occlusion import Occluded
 
 _LOSS = rng.stream_id("radio/loss")
 
@@ -174,6 +175,7 @@ def hear_pairs(
     sin: NDArray[np.float64],
     into: tuple[NDArray[np.intp], int] | None = None,
     silent: NDArray[np.bool_] | None = None,
+    occluded: Occluded | None = None,
 ) -> SparseRadio:
     """:func:`hear` for the pairs of ``links`` (found with a radius of at least ``comm_range``).
 
@@ -183,8 +185,12 @@ def hear_pairs(
     larger batch (:meth:`Neighbours.placed`); ``world_of``, ``cos`` and ``sin`` (each row's
     heading's cosine and sine) are over the rows of that batch. ``silent`` flags, over the rows of
     ``links``, robots that neither send nor hear (a failed radio): every link to or from one is dropped.
+    ``occluded`` (``swarm.occlusion``) drops the links an obstacle or a wall blocks, right after the
+    range test (:mod:`swarmbt.world.occlusion`).
     """
     heard = links.within(comm_range) if comm_range < links.radius else links
+    if occluded is not None and len(heard):
+        heard = heard.where(~occluded.blocked(heard))
     if silent is not None and len(heard):
         heard = heard.where(~(silent.take(heard.receivers) | silent.take(heard.senders)))
     if message_loss > 0 and len(heard):
@@ -207,12 +213,16 @@ def hear(
     messages: dict[str, np.ndarray],
     world_of: NDArray[np.intp],
     silent: NDArray[np.bool_] | None = None,
+    occluded: Occluded | None = None,
 ) -> Radio:
     """Who heard whom this step, with range and bearing, for every row. ``silent`` flags, over the
-    rows of ``pairs``, robots that neither send nor hear (a failed radio)."""
+    rows of ``pairs``, robots that neither send nor hear (a failed radio). ``occluded``: as in
+    :func:`hear_pairs`, on the links read out of the matrix (the same test, the same bits)."""
     heard = within(pairs, comm_range)
     w, n, _ = heard.shape
     heard.reshape(w, n * n)[:, :: n + 1] = False  # nobody hears itself
+    if occluded is not None:
+        occluded.clear(heard)
     if silent is not None:
         s = silent.reshape(w, n)
         heard &= ~(s[:, :, None] | s[:, None, :])
