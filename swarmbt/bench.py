@@ -11,6 +11,9 @@ Three families of figures:
   py_trees executor, on the same states in the same run (:func:`executor_tree`):
   ``executor_speedup_1x20`` and ``executor_speedup_100x20`` (contract keys) are total py_trees time
   over total batched time.
+* **occlusion** -- one world of 1,000 robots (the first scale size) running the gradient tree among
+  100 short walls, with ``swarm.occlusion`` off and on, taking turns (:func:`occlusion_step`):
+  ``occlusion_ratio_1x1000`` (contract key) is the step with occlusion over the step without.
 * **scale** -- one world of 1,000 and one of 10,000 robots running the paper's gradient and
   sweeper trees (:func:`scale_case`): the whole step, pymunk's own step for the same bodies, and
   the peak memory, each size and tree measured in a fresh process of its own so that the peak is
@@ -25,6 +28,7 @@ here is asserted by the test suite: benchmarks report, they do not pass or fail.
 from __future__ import annotations
 
 import datetime
+import json
 import multiprocessing
 import platform
 import time
@@ -430,6 +434,75 @@ def scale_case(
     return out
 
 
+# -- occlusion -------------------------------------------------------------------------------------------
+
+
+def walls(robots: int, spacing: float, count: int, *, length: float = 1.0) -> list[dict[str, Any]]:
+    """``count`` segment obstacles ``length`` long, scattered over the start cluster of ``robots``
+    spaced ``spacing`` apart (and a little beyond it), where the robots and their links are: a
+    fixed draw, the same every run (the bench's layout, not a world's state)."""
+    draw = np.random.default_rng(2010)
+    reach = 1.2 * spacing * (robots / 3.0) ** 0.5  # a little beyond the hexagonal cluster's rim
+    radius = reach * np.sqrt(draw.uniform(0.0, 1.0, count))
+    where = draw.uniform(0.0, 2.0 * np.pi, count)
+    turn = draw.uniform(0.0, np.pi, count)
+    cx, cy = radius * np.cos(where), radius * np.sin(where)
+    hx, hy = 0.5 * length * np.cos(turn), 0.5 * length * np.sin(turn)
+    return [{"segment": [[float(x - u), float(y - v)], [float(x + u), float(y + v)]], "thickness": 0.02}
+            for x, y, u, v in zip(cx, cy, hx, hy, strict=True)]
+
+
+def occlusion_step(
+    robots: int,
+    segments: int,
+    *,
+    steps: int,
+    warmup: int = 5,
+    name: str = "gradient",
+    folder: Path | None = None,
+    library_dir: Path | None = LIBRARY_DIR,
+) -> dict[str, Any]:
+    """One world of scenario ``name`` at ``robots`` robots (:func:`scaled`) with ``segments`` walls
+    among them (:func:`walls`), stepped with ``swarm.occlusion`` off and on: milliseconds per step
+    of each, and ``ratio`` = on / off.
+
+    The two worlds take turns, a step each, so that whatever else the machine does slows both
+    alike. Both have the same obstacles; only the radio's occlusion differs (robots pass through
+    obstacles or not alike in both).
+    """
+    folder = scenarios_dir() if folder is None else folder
+    comm_range = load_scenario(folder / f"{name}.yaml", [], library_dir=library_dir).model.swarm.comm_range
+    sized = scaled(robots, comm_range)
+    obstacles = walls(robots, 0.3 * comm_range, segments)
+    placed = f"world.obstacles={json.dumps(obstacles)}"  # JSON is YAML: an ordinary override
+    sims = {}
+    for mode in ("off", "on"):
+        loaded = load_scenario(folder / f"{name}.yaml", [*sized, placed, f"swarm.occlusion={mode == 'on'}"],
+                               library_dir=library_dir)
+        sims[mode] = Simulation(loaded.model, loaded.trees, [0], steps=10**9)
+    for _ in range(warmup):
+        for sim in sims.values():
+            sim.step()
+    seconds = {mode: 0.0 for mode in sims}
+    clock = time.perf_counter
+    for _ in range(steps):
+        for mode, sim in sims.items():
+            t0 = clock()
+            sim.step()
+            seconds[mode] += clock() - t0
+    heard = {mode: len(sim.last_ctx.radio.neighbourhood.links) if sim.last_ctx is not None else 0
+             for mode, sim in sims.items()}
+    return {
+        "robots": robots,
+        "segments": segments,
+        "steps": steps,
+        "off_ms": 1e3 * seconds["off"] / steps,
+        "on_ms": 1e3 * seconds["on"] / steps,
+        "ratio": seconds["on"] / seconds["off"],
+        "links_heard": heard,
+    }
+
+
 # -- everything --------------------------------------------------------------------------------------
 
 
@@ -446,10 +519,12 @@ class Settings:
     ticks_large: tuple[int, int] = (40, 5)  # (batched, py_trees) ticks per checkpoint, large batch
     scale: tuple[int, int] = (1000, 10000)  # robots of the one world of each scale figure
     scale_steps: tuple[int, int] = (50, 10)  # timed steps of each
+    occlusion: tuple[int, int] = (100, 30)  # (segments, timed steps) of the occlusion figure (robots: scale[0])
 
 
 FULL = Settings()
-QUICK = Settings(world_steps=20, checkpoints=(50, 150), ticks_small=(50, 10), ticks_large=(10, 1), scale_steps=(10, 3))
+QUICK = Settings(world_steps=20, checkpoints=(50, 150), ticks_small=(50, 10), ticks_large=(10, 1), scale_steps=(10, 3),
+                occlusion=(100, 10))
 
 
 def run_all(
@@ -473,7 +548,7 @@ def run_all(
     s = settings if settings is not None else (QUICK if quick else FULL)
     cases = paper_tree_cases(folder, robots=s.robots, library_dir=library_dir)
     world_sizes = {"1x20": (1, s.robots), "100x20": (s.worlds, s.robots), "1x1000": (1, s.crowd)}
-    count = _Count(progress, 2 * len(cases) * len(set(s.checkpoints)) + len(world_sizes) + len(s.scale))
+    count = _Count(progress, 2 * len(cases) * len(set(s.checkpoints)) + len(world_sizes) + len(s.scale) + 1)
     small = executor_batch(
         cases, 1, checkpoints=s.checkpoints, ticks_batched=s.ticks_small[0], ticks_py_trees=s.ticks_small[1],
         on_tree=lambda case: count.now(f"executors 1 × {s.robots}: {case.tree}"), on_checkpoint=count.done,
@@ -494,6 +569,10 @@ def run_all(
         count.now(f"scale: one world of {robots} robots")
         scale[label] = scale_case(robots, steps=n, folder=folder, library_dir=library_dir)
         count.done()
+    count.now(f"occlusion: one world of {s.scale[0]} robots, {s.occlusion[0]} walls")
+    occlusion = occlusion_step(s.scale[0], s.occlusion[0], steps=s.occlusion[1], folder=folder,
+                               library_dir=library_dir)
+    count.done()
     from swarmbt import __version__
 
     return {
@@ -506,13 +585,16 @@ def run_all(
             "100x20": {"worlds": s.worlds, "robots": s.robots},
             "1x1000": {"worlds": 1, "robots": s.crowd},
             "scale": {"1x1000": {"worlds": 1, "robots": s.scale[0]}, "1x10000": {"worlds": 1, "robots": s.scale[1]}},
+            "occlusion": {"worlds": 1, "robots": s.scale[0], "segments": s.occlusion[0]},
         },
         "executor_speedup_1x20": small["speedup"],
         "executor_speedup_100x20": large["speedup"],
         "world_step_ratio_100x20": world["100x20"]["ratio"],
+        "occlusion_ratio_1x1000": occlusion["ratio"],
         "executor": {"1x20": small, "100x20": large},
         "world_step": world,
         "scale": scale,
+        "occlusion": occlusion,
     }
 
 

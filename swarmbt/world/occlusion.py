@@ -29,8 +29,8 @@ meet when ``sign(o1)·sign(o2) <= 0`` and ``sign(o3)·sign(o4) <= 0``; when all 
 they meet when their x and y extents overlap. Touching counts as meeting: a line through a
 polygon's corner, or ending on a wall, is blocked. Bodies with area (a capsule of some thickness,
 a disc) block a line that comes strictly closer than their half-width or radius; a line that only
-grazes their surface passes. Each link is tested with its two ends in a fixed order (the smaller
-``(x, y)`` first), so a link and its reverse get the same answer, and the answer depends on the two
+grazes their surface passes. Each link is tested with its two ends in a fixed order (the robot of the
+lower row first), so a link and its reverse get the same answer, and the answer depends on the two
 positions and the occluders only: both directions, both code paths and every batch agree bit for bit.
 
 **The index** (:class:`Occlusion`): a uniform grid over the occluders, cells about one radio range
@@ -170,18 +170,29 @@ def _meet(px: F64, py: F64, qx: F64, qy: F64, ax: F64, ay: F64, bx: F64, by: F64
     """Whether the closed segments PQ and AB share a point (touching and collinear overlap included)."""
     o1, o2 = _orient(ax, ay, bx, by, px, py), _orient(ax, ay, bx, by, qx, qy)
     o3, o4 = _orient(px, py, qx, qy, ax, ay), _orient(px, py, qx, qy, bx, by)
-    crossing = (o1 * o2 <= 0) & (o3 * o4 <= 0)
-    collinear = (o1 == 0) & (o2 == 0) & (o3 == 0) & (o4 == 0)
-    overlap = ((np.maximum(px, qx) >= np.minimum(ax, bx)) & (np.maximum(ax, bx) >= np.minimum(px, qx))
-               & (np.maximum(py, qy) >= np.minimum(ay, by)) & (np.maximum(ay, by) >= np.minimum(py, qy)))
-    return np.asarray(crossing & (~collinear | overlap))
+    meet = (o1 * o2 <= 0) & (o3 * o4 <= 0)
+    line = np.flatnonzero((o1 == 0) & (o2 == 0) & (o3 == 0) & (o4 == 0))  # all on one line: rare
+    if len(line):
+        px, py, qx, qy = px.take(line), py.take(line), qx.take(line), qy.take(line)
+        ax, ay, bx, by = ax.take(line), ay.take(line), bx.take(line), by.take(line)
+        meet[line] = ((np.maximum(px, qx) >= np.minimum(ax, bx)) & (np.maximum(ax, bx) >= np.minimum(px, qx))
+                      & (np.maximum(py, qy) >= np.minimum(ay, by)) & (np.maximum(ay, by) >= np.minimum(py, qy)))
+    return np.asarray(meet)
 
 
 def _hits_capsules(px: F64, py: F64, qx: F64, qy: F64, ax: F64, ay: F64, bx: F64, by: F64, half: F64) -> Bools:
-    """Whether each link PQ is blocked by the capsule (AB, half) it is paired with."""
-    d2 = np.minimum(np.minimum(_dist2(px, py, ax, ay, bx, by), _dist2(qx, qy, ax, ay, bx, by)),
-                    np.minimum(_dist2(ax, ay, px, py, qx, qy), _dist2(bx, by, px, py, qx, qy)))
-    return np.asarray((d2 < half * half) | _meet(px, py, qx, qy, ax, ay, bx, by))
+    """Whether each link PQ is blocked by the capsule (AB, half) it is paired with: the segments
+    meet, or one of the four endpoint-to-segment squared distances is below ``half * half`` (the
+    distances computed only where the segments do not meet; one flat array per argument)."""
+    hit = _meet(px, py, qx, qy, ax, ay, bx, by)
+    rest = np.flatnonzero(~hit & (half > 0))
+    if len(rest):
+        px, py, qx, qy = px.take(rest), py.take(rest), qx.take(rest), qy.take(rest)
+        ax, ay, bx, by, h = ax.take(rest), ay.take(rest), bx.take(rest), by.take(rest), half.take(rest)
+        d2 = np.minimum(np.minimum(_dist2(px, py, ax, ay, bx, by), _dist2(qx, qy, ax, ay, bx, by)),
+                        np.minimum(_dist2(ax, ay, px, py, qx, qy), _dist2(bx, by, px, py, qx, qy)))
+        hit[rest] = d2 < h * h
+    return hit
 
 
 def _hits_discs(px: F64, py: F64, qx: F64, qy: F64, cx: F64, cy: F64, r: F64) -> Bools:
@@ -190,13 +201,12 @@ def _hits_discs(px: F64, py: F64, qx: F64, qy: F64, cx: F64, cy: F64, r: F64) ->
 
 
 def _ends(links: Neighbours, x: F64, y: F64, at: IntArray | None = None) -> tuple[F64, F64, F64, F64]:
-    """Each link's two ends (of the links ``at``, or all), the smaller ``(x, y)`` first (so a link and
-    its reverse agree)."""
+    """Each link's two ends (of the links ``at``, or all), the robot of the lower row first, so that
+    a link and its reverse are the same segment, tested with the same operations."""
     r = links.receivers if at is None else links.receivers.take(at)
     s = links.senders if at is None else links.senders.take(at)
-    ax, ay, bx, by = x.take(r), y.take(r), x.take(s), y.take(s)
-    swap = (bx < ax) | ((bx == ax) & (by < ay))
-    return np.where(swap, bx, ax), np.where(swap, by, ay), np.where(swap, ax, bx), np.where(swap, ay, by)
+    lo, hi = np.minimum(r, s), np.maximum(r, s)
+    return x.take(lo), y.take(lo), x.take(hi), y.take(hi)
 
 
 def blocked_plain(links: Neighbours, x: F64, y: F64, occ: Occluders) -> Bools:
@@ -210,11 +220,12 @@ def blocked_plain(links: Neighbours, x: F64, y: F64, occ: Occluders) -> Bools:
     per = max(1, _CHUNK // max(1, len(occ)))
     for lo in range(0, len(links), per):
         s = slice(lo, lo + per)
-        p = (px[s, None], py[s, None], qx[s, None], qy[s, None])
-        if occ.capsules:
-            out[s] |= _hits_capsules(*p, occ.ax, occ.ay, occ.bx, occ.by, occ.half).any(axis=1)
-        if occ.discs:
-            out[s] |= _hits_discs(*p, occ.cx, occ.cy, occ.r).any(axis=1)
+        m = len(px[s])
+        for count, test, shape in ((occ.capsules, _hits_capsules, (occ.ax, occ.ay, occ.bx, occ.by, occ.half)),
+                                   (occ.discs, _hits_discs, (occ.cx, occ.cy, occ.r))):
+            if count:
+                ends = (np.repeat(v[s], count) for v in (px, py, qx, qy))
+                out[s] |= test(*ends, *(np.tile(v, m) for v in shape)).reshape(m, count).any(axis=1)
     return out
 
 
@@ -249,6 +260,7 @@ class Occlusion:
         self.ny = int(np.floor((float(hi_y.max()) - self.y0) / self.cell)) + 1 if len(item) else 1
         box, key = self._cells(lo_x, hi_x, lo_y, hi_y)
         self._lo_x, self._hi_x, self._lo_y, self._hi_y = self._whole_boxes()
+        self._length = np.hypot(occ.bx - occ.ax, occ.by - occ.ay)  # for the side filter only
         many = max(1, len(occ))
         cells, items = np.divmod(np.unique(key.astype(np.int64) * many + item.take(box)), many)
         self._items = items.astype(np.intp)
@@ -307,18 +319,45 @@ class Occlusion:
     def blocked(self, links: Neighbours, x: F64, y: F64) -> Bools:
         """Which of ``links`` an occluder blocks (``x``, ``y``: every row's position).
 
-        The same bits as :func:`blocked_plain`; the grid only proposes candidates. A link's box,
-        grown by the margin, spans the cells from the smaller to the larger of its two robots'
-        cells (the cell of a coordinate is monotone in it), so the cells are found per robot and
-        a link costs a few integer operations until it meets an occluder's cell.
+        The same bits as :func:`blocked_plain`; the grid only proposes candidates. A link and its
+        reverse have the same answer, so each pair is tested once: the links from a lower row to
+        a higher, and any link whose reverse is not in ``links``; the others copy their reverse's
+        answer (found by a binary search of the links' (receiver, sender) keys, ascending as the
+        structure keeps them).
         """
         out = np.zeros(len(links), dtype=np.bool_)
         if not len(links) or not len(self.occ):
             return out
+        r, s = links.receivers, links.senders
+        key = r.astype(np.int64) * links.rows + s
+        upper = np.flatnonzero(r > s)
+        rev = s.take(upper).astype(np.int64) * links.rows + r.take(upper)
+        at = np.minimum(np.searchsorted(key, rev), len(key) - 1)
+        twin = key.take(at) == rev
+        own = np.flatnonzero(r < s)
+        if not twin.all():
+            own = np.concatenate([own, upper[~twin]])
+        out[own] = self._blocked_at(links, x, y, own)
+        out[upper[twin]] = out.take(at[twin])
+        return out
+
+    def _blocked_at(self, links: Neighbours, x: F64, y: F64, which: IntArray) -> Bools:
+        """:meth:`blocked` for the links ``which`` (indices into ``links``), one answer each.
+
+        A link's box, grown by the margin, spans the cells from the smaller to the larger of its
+        two robots' cells (the cell of a coordinate is monotone in it), so the cells are found per
+        robot and a link costs a few integer operations until it meets an occluder's cell. Its
+        candidates are then narrowed by boxes and by sides (a link with both ends on one side of
+        a capsule's line, farther from it than the half-width and the margin, cannot be blocked by
+        it), and the exact test decides.
+        """
+        out = np.zeros(len(which), dtype=np.bool_)
+        if not len(which):
+            return out
         margin = 1e-6 * (1.0 + max(self._scale, _largest(x), _largest(y)))
         gx0, gx1 = self._axis(x, margin, self.x0, self.nx)
         gy0, gy1 = self._axis(y, margin, self.y0, self.ny)
-        r, s = links.receivers, links.senders
+        r, s = links.receivers.take(which), links.senders.take(which)
         lx0 = np.minimum(gx0.take(r), gx0.take(s))
         lx1 = np.maximum(gx1.take(r), gx1.take(s))
         ly0 = np.minimum(gy0.take(r), gy0.take(s))
@@ -329,12 +368,16 @@ class Occlusion:
             return out
         lx0, lx1 = np.maximum(lx0.take(inside), 0), np.minimum(lx1.take(inside), self.nx - 1)
         ly0, ly1 = np.maximum(ly0.take(inside), 0), np.minimum(ly1.take(inside), self.ny - 1)
+        which = which.take(inside)
+        ends = _ends(links, x, y, which)
+        bx0, bx1 = np.minimum(ends[0], ends[2]) - margin, np.maximum(ends[0], ends[2]) + margin
+        by0, by1 = np.minimum(ends[1], ends[3]) - margin, np.maximum(ends[1], ends[3]) + margin
         span_x, span_y = int((lx1 - lx0).max()), int((ly1 - ly0).max())
         found_link, found_key = [], []
         for i in range(span_x + 1):
             for j in range(span_y + 1):
                 at = np.flatnonzero((lx0 + i <= lx1) & (ly0 + j <= ly1)) if i or j else np.arange(len(inside))
-                found_link.append(inside.take(at))
+                found_link.append(at)
                 found_key.append((ly0.take(at) + j) * self.nx + lx0.take(at) + i)
         link, key = np.concatenate(found_link), np.concatenate(found_key)
         start = self._ptr.take(key)
@@ -343,27 +386,32 @@ class Occlusion:
         link, start, count = link.take(busy), start.take(busy), count.take(busy)
         cand = np.repeat(link, count)
         item = self._items.take(np.repeat(start - (np.cumsum(count) - count), count) + np.arange(len(cand)))
-        # the ends of the candidate links only, then boxes (a cheap, safe filter: the margin again)
-        px, py, qx, qy = _ends(links, x, y, cand)
-        near = ((qx + margin >= self._lo_x.take(item)) & (px - margin <= self._hi_x.take(item))
-                & (np.maximum(py, qy) + margin >= self._lo_y.take(item))
-                & (np.minimum(py, qy) - margin <= self._hi_y.take(item)))
+        # boxes (a cheap, safe filter: the margin again), then the ends of the links left
+        near = ((bx1.take(cand) >= self._lo_x.take(item)) & (bx0.take(cand) <= self._hi_x.take(item))
+                & (by1.take(cand) >= self._lo_y.take(item)) & (by0.take(cand) <= self._hi_y.take(item)))
         keep = np.flatnonzero(near)
         cand, item = cand.take(keep), item.take(keep)
-        px, py, qx, qy = px.take(keep), py.take(keep), qx.take(keep), qy.take(keep)
+        px, py, qx, qy = ends[0].take(cand), ends[1].take(cand), ends[2].take(cand), ends[3].take(cand)
         o = self.occ
         capsule = np.flatnonzero(item < o.capsules)
         if len(capsule):
             sg = item.take(capsule)
+            ax, ay, ex, ey = o.ax.take(sg), o.ay.take(sg), o.bx.take(sg) - o.ax.take(sg), o.by.take(sg) - o.ay.take(sg)
+            c1 = ex * (py.take(capsule) - ay) - ey * (px.take(capsule) - ax)
+            c2 = ex * (qy.take(capsule) - ay) - ey * (qx.take(capsule) - ax)
+            clear = (o.half.take(sg) + margin) * self._length.take(sg)
+            apart = ((c1 > clear) & (c2 > clear)) | ((c1 < -clear) & (c2 < -clear))
+            capsule = capsule.take(np.flatnonzero(~apart))
+            sg = item.take(capsule)
             hit = _hits_capsules(px.take(capsule), py.take(capsule), qx.take(capsule), qy.take(capsule),
                                  o.ax.take(sg), o.ay.take(sg), o.bx.take(sg), o.by.take(sg), o.half.take(sg))
-            out[cand.take(capsule)[hit]] = True
+            out[inside.take(cand.take(capsule)[hit])] = True
         disc = np.flatnonzero(item >= o.capsules)
         if len(disc):
             d = item.take(disc) - o.capsules
             hit = _hits_discs(px.take(disc), py.take(disc), qx.take(disc), qy.take(disc),
                               o.cx.take(d), o.cy.take(d), o.r.take(d))
-            out[cand.take(disc)[hit]] = True
+            out[inside.take(cand.take(disc)[hit])] = True
         return out
 
     def _axis(self, v: F64, margin: float, v0: float, cells: int) -> tuple[IntArray, IntArray]:
