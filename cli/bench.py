@@ -64,6 +64,7 @@ WORLD_STEP_TARGET = 2.0  # whole step / pymunk floor at 100 × 20
 SCALE_RATIO_TARGET = 4.0  # whole step / pymunk floor at 1 × 1000, each tree
 SCALE_RATE_TARGET = 10.0  # steps per second at 1 × 10000, each tree
 SCALE_MEMORY_TARGET = 2048.0  # MiB at 1 × 10000
+OCCLUSION_TARGET = 2.0  # step with swarm.occlusion over the step without, 1 × 1000 among 100 walls
 
 
 def _settings(quick: bool, worlds: int, robots: int, crowd: int, scale: tuple[int, int]) -> measure.Settings:
@@ -165,6 +166,9 @@ def _summary(doc: dict[str, Any]) -> Table:
         rate = big[tree]["steps_per_s"]
         table.add_row(f"scale 1x10000 {tree}: steps/s", f"{rate:.1f}", f"≥ {SCALE_RATE_TARGET:.0f}",
                       _verdict(rate, SCALE_RATE_TARGET))
+    occluded = doc["occlusion_ratio_1x1000"]
+    table.add_row("occlusion_ratio_1x1000", f"{occluded:.2f}", f"≤ {OCCLUSION_TARGET:.0f}",
+                  _verdict(occluded, OCCLUSION_TARGET, at_most=True))
     peak = big["peak_rss_mb"]
     table.add_row("scale 1x10000: peak MiB", "—" if peak is None else f"{peak:.0f}", f"≤ {SCALE_MEMORY_TARGET:.0f}",
                   _verdict(peak, SCALE_MEMORY_TARGET, at_most=True))
@@ -186,7 +190,8 @@ def bench(
     states reached after 50 to 300 steps, with the batched executor and with the py_trees executor
     (same states, same run); and times whole world steps for 1 × 20, 100 × 20 and 1 × 1000 robots
     next to pymunk's own step; and one world of 1,000 and of 10,000 robots running the gradient
-    and sweeper trees, with the peak memory (`scale`). `executor_speedup_1x20` and
+    and sweeper trees, with the peak memory (`scale`); and that 1,000-robot gradient world among 100
+    walls with `swarm.occlusion` on over off (`occlusion_ratio_1x1000`). `executor_speedup_1x20` and
     `executor_speedup_100x20` are total py_trees time over total batched time. The full run takes
     a few minutes; `--quick` rougher figures in less. The contract keys keep their names whatever
     `--worlds`, `--robots`, `--crowd` or `--scale` say; `sizes` in the JSON records what was measured.

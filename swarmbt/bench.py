@@ -498,7 +498,7 @@ def occlusion_step(
         "steps": steps,
         "off_ms": 1e3 * seconds["off"] / steps,
         "on_ms": 1e3 * seconds["on"] / steps,
-        "ratio": seconds["on"] / seconds["off"],
+        "ratio": (1e3 * seconds["on"] / steps) / (1e3 * seconds["off"] / steps),
         "links_heard": heard,
     }
 

@@ -39,7 +39,8 @@ def _positive(value: Any) -> bool:
 @pytest.mark.slow
 def test_json_has_the_contract_keys_as_positive_numbers() -> None:
     doc = json.loads(_run(*TINY).stdout)
-    for key in ("executor_speedup_1x20", "executor_speedup_100x20", "world_step_ratio_100x20"):
+    for key in ("executor_speedup_1x20", "executor_speedup_100x20", "world_step_ratio_100x20",
+                "occlusion_ratio_1x1000"):
         assert _positive(doc[key]), (key, doc[key])
     assert doc["quick"] is True
     assert doc["sizes"]["100x20"] == {"worlds": 2, "robots": 6}
@@ -62,6 +63,10 @@ def test_json_has_the_contract_keys_as_positive_numbers() -> None:
         for tree in ("gradient", "sweeper"):
             assert _positive(case[tree]["step_ms"]) and _positive(case[tree]["floor_ms"])
             assert case[tree]["step_ms"] >= case[tree]["floor_ms"]
+    assert doc["sizes"]["occlusion"] == {"worlds": 1, "robots": 30, "segments": 100}
+    occlusion = doc["occlusion"]
+    assert occlusion["ratio"] == occlusion["on_ms"] / occlusion["off_ms"]
+    assert occlusion["links_heard"]["on"] < occlusion["links_heard"]["off"]  # the walls stopped some
     assert doc["machine"]["cpus"] >= 1
 
 
@@ -69,7 +74,7 @@ def test_json_has_the_contract_keys_as_positive_numbers() -> None:
 def test_table_names_every_tree_and_the_targets() -> None:
     out = _run(*TINY[1:]).stdout
     for name in ("gradient", "sweeper", "adaptive_sweeper", "random_walk", "executor_speedup_100x20", "≥ 200×",
-                 "1 × 30", "1 × 40", "scale 1x10000: peak MiB", "≤ 2048"):
+                 "1 × 30", "1 × 40", "scale 1x10000: peak MiB", "≤ 2048", "occlusion_ratio_1x1000"):
         assert name in out
 
 
