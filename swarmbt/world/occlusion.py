@@ -134,15 +134,12 @@ def _convex(arena: ArenaSpec) -> bool:
         - (c[(k + 1) % m][1] - c[k][1]) * (c[(k + 2) % m][0] - c[k][0])
         for k in range(m)
     ]
-    # one way only, and going round once: the edge directions' winding is a single turn
     if not (all(t >= 0 for t in turns) or all(t <= 0 for t in turns)):
         return False
-    angle = 0.0
-    for k in range(m):  # the arena's shape, not robot state: libm is fine here
-        ex, ey = c[(k + 1) % m][0] - c[k][0], c[(k + 1) % m][1] - c[k][1]
-        fx, fy = c[(k + 2) % m][0] - c[(k + 1) % m][0], c[(k + 2) % m][1] - c[(k + 1) % m][1]
-        angle += float(np.arctan2(ex * fy - ey * fx, ex * fx + ey * fy))
-    return abs(abs(angle) - 2.0 * np.pi) < 1e-6
+    # turning one way, and round once: the edges' x-directions change sign twice at most (a star's
+    # edges, turning one way round twice, change it four times)
+    signs = [dx > 0 for dx in (c[(k + 1) % m][0] - c[k][0] for k in range(m)) if dx != 0]
+    return sum(signs[k] != signs[k - 1] for k in range(len(signs))) <= 2
 
 
 # -- the exact test -----------------------------------------------------------------------------------
@@ -260,7 +257,8 @@ class Occlusion:
         self.ny = int(np.floor((float(hi_y.max()) - self.y0) / self.cell)) + 1 if len(item) else 1
         box, key = self._cells(lo_x, hi_x, lo_y, hi_y)
         self._lo_x, self._hi_x, self._lo_y, self._hi_y = self._whole_boxes()
-        self._length = np.hypot(occ.bx - occ.ax, occ.by - occ.ay)  # for the side filter only
+        ex, ey = occ.bx - occ.ax, occ.by - occ.ay
+        self._length = np.sqrt(ex * ex + ey * ey)  # for the side filter only
         many = max(1, len(occ))
         cells, items = np.divmod(np.unique(key.astype(np.int64) * many + item.take(box)), many)
         self._items = items.astype(np.intp)
@@ -274,7 +272,8 @@ class Occlusion:
     def _boxes(self) -> tuple[F64, F64, F64, F64, IntArray]:
         """Every occluder piece's box, grown by its half-width or radius, and its occluder's id."""
         o = self.occ
-        length = np.hypot(o.bx - o.ax, o.by - o.ay)  # pieces only: never part of the exact test
+        ex, ey = o.bx - o.ax, o.by - o.ay
+        length = np.sqrt(ex * ex + ey * ey)  # for the pieces only, not the exact test
         pieces = np.maximum(1, np.ceil(length / self.cell)).astype(np.intp)
         seg = np.repeat(np.arange(o.capsules, dtype=np.intp), pieces)
         first = np.cumsum(pieces) - pieces

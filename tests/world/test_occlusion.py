@@ -95,6 +95,10 @@ def test_convex_arenas_are_left_out_their_walls_still_block_lines_across_them() 
     assert len(occluders_of(_world({"arena": {"rectangle": {"width": 4.0, "height": 2.0}}}))) == 0
     assert len(occluders_of(_world(triangle))) == 0
     assert len(occluders_of(_world({"arena_radius": 3.0}))) == 0
+    hexagon = [[2.0, 0.0], [1.0, 1.7], [-1.0, 1.7], [-2.0, 0.0], [-1.0, -1.7], [1.0, -1.7]]
+    assert len(occluders_of(_world({"arena": {"polygon": hexagon}}))) == 0
+    star = [[2.0, 0.0], [-1.6, 1.2], [0.6, -1.9], [0.6, 1.9], [-1.6, -1.2]]
+    assert len(occluders_of(_world({"arena": {"polygon": star}}))) == 5  # one way, round twice
     # the rectangle's own edges, as capsules of width 0, block what crosses them
     edges = wall_edges(box)
     occ = _edge_occluders(edges)
