@@ -7,6 +7,7 @@ import json
 from typing import Any
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -72,6 +73,7 @@ def test_a_polygon_blocks_a_line_that_meets_an_edge_or_a_corner() -> None:
     assert _blocked(square, (0.0, -1.0), (1.0, 0.0))  # through the corner (0.5, -0.5) only
     assert not _blocked(square, (0.0, -1.01), (1.01, 0.0))  # just beside the corner
     assert not _blocked(square, (-1.0, 0.6), (1.0, 0.6))
+    assert not _blocked(square, (-0.2, 0.0), (0.2, 0.1))  # both inside: no edge between them
 
 
 def test_a_circle_blocks_a_line_passing_within_its_radius() -> None:
@@ -152,36 +154,71 @@ def test_the_grid_blocks_exactly_what_the_plain_test_blocks(scene: Any, cell: fl
 
 # -- worlds ---------------------------------------------------------------------------------------------
 
-_WALLED = ["swarm.occlusion=true", "world.obstacles=[{segment: [[0.35, -3.0], [0.35, 3.0]], thickness: 0.05}]"]
+_SEED = 3
+_OPEN = ["swarm.start_spacing=0.3"]
+
+
+def _wall_through_the_start() -> tuple[np.ndarray, np.ndarray]:
+    """Ends of a wall 2.4 m long laid between two rows of world ``_SEED``'s start cluster (0.3 m
+    lattice, rows 0.26 m apart), 1.5 rows from the nest: robots start on both sides and none on
+    it, so the test holds whether or not robots can walk through obstacles."""
+    plain = load_scenario(ROOT / "scenarios" / "gradient.yaml", _OPEN)
+    pos = Simulation(plain.model, plain.trees, [_SEED], steps=1).pos[0]
+    along = (pos[3] - pos[0]) / np.sqrt(((pos[3] - pos[0]) ** 2).sum())  # a lattice row's direction
+    normal = np.array([-along[1], along[0]])
+    centre = pos[0] + 1.5 * 0.3 * np.sqrt(3.0) / 2.0 * normal
+    side = (pos - centre) @ normal
+    assert np.abs(side).min() > 0.1 and (side > 0).sum() >= 3 and (side < 0).sum() >= 3
+    return centre - 1.2 * along, centre + 1.2 * along
+
+
+_A, _B = _wall_through_the_start()
+_WALL = f"world.obstacles=[{{segment: [{_A.tolist()}, {_B.tolist()}], thickness: 0.02}}]"
+_WALLED = [*_OPEN, "swarm.occlusion=true", _WALL]
 
 
 def _gradient(*extra: str) -> Any:
     return load_scenario(ROOT / "scenarios" / "gradient.yaml", [*_WALLED, *extra])
 
 
-def _crossings(occlusion: bool, neighbours: str = "auto") -> list[int]:
-    """Heard links from one side of the wall's line to the other, at every step of a short run.
+def _crossing(pos: np.ndarray) -> np.ndarray:
+    """(n, n): whether the segment between robots i and j crosses the wall's segment (ends strictly
+    on opposite sides of each other's lines), by plain cross products."""
+    def side(o: np.ndarray, d: np.ndarray, p: np.ndarray) -> np.ndarray:
+        return np.sign(d[..., 0] * (p[..., 1] - o[..., 1]) - d[..., 1] * (p[..., 0] - o[..., 0]))
 
-    Read after the decide stage (:meth:`Simulation.observe_decisions`), when ``last_ctx.radio`` holds
-    this step's links and ``sim.pos`` still the positions they were heard at (robots pass through
-    the wall physically until obstacles are bodies; the radio must not)."""
+    p, q = pos[:, None, :], pos[None, :, :]
+    wall = _B - _A
+    apart = side(_A, wall, p) * side(_A, wall, q) < 0
+    straddle = side(p, q - p, _A) * side(p, q - p, _B) < 0
+    return np.asarray(apart & straddle)
+
+
+def _crossings(occlusion: bool, neighbours: str = "auto") -> list[int]:
+    """Heard links across the wall, at every step of a short run.
+
+    An observer (:meth:`Simulation.observe`) runs after each step, when ``last_ctx.radio`` holds the
+    step's links; they were heard at the positions the step started from, which the observer kept
+    from its previous call."""
     loaded = _gradient(f"swarm.occlusion={str(occlusion).lower()}")
-    sim = Simulation(loaded.model, loaded.trees, [3], steps=25, neighbours=neighbours)
+    sim = Simulation(loaded.model, loaded.trees, [_SEED], steps=25, neighbours=neighbours)
     found: list[int] = []
+    before: list[np.ndarray] = []
 
     def check(s: Simulation) -> None:
-        assert s.last_ctx is not None
-        heard = s.last_ctx.radio.heard.reshape(s.worlds, s.n, s.n)
-        left = s.pos[:, :, 0] < 0.35
-        found.append(int((heard & (left[:, :, None] != left[:, None, :])).sum()))
+        if s.last_ctx is not None:
+            heard = s.last_ctx.radio.heard.reshape(s.n, s.n)
+            found.append(int((heard & _crossing(before[-1][0])).sum()))
+        before.append(s.pos.copy())
 
-    sim.observe_decisions(check)
+    sim.observe(check)
     sim.run()
     return found
 
 
-def test_no_heard_link_crosses_the_wall_at_any_step() -> None:
-    blocked = _crossings(True)
+@pytest.mark.parametrize("neighbours", ["dense", "sparse"])
+def test_no_heard_link_crosses_the_wall_at_any_step(neighbours: str) -> None:
+    blocked = _crossings(True, neighbours)
     assert len(blocked) == 25
     assert sum(blocked) == 0
     assert sum(_crossings(False)) > 0  # without occlusion, robots on either side hear each other
@@ -197,8 +234,10 @@ def test_both_paths_and_both_executors_drop_the_same_links() -> None:
     dense = _digests(loaded, "dense")
     assert _digests(loaded, "sparse") == dense
     assert _digests(loaded, "dense", "py_trees") == dense
-    open_air = load_scenario(ROOT / "scenarios" / "gradient.yaml", ["swarm.message_loss=0.2"])
+    open_air = load_scenario(ROOT / "scenarios" / "gradient.yaml", [*_OPEN, "swarm.message_loss=0.2"])
     assert _digests(open_air, "dense") != dense  # the wall changed what was heard
+    alone = run_seeds(loaded.model, loaded.trees, [1], steps=25, neighbours="sparse")
+    assert alone[0].state_digest == dense[1]  # a world's run does not depend on its batch
 
 
 def test_both_paths_hear_the_same_links_each_step() -> None:
@@ -221,7 +260,7 @@ def _heard_pairs(sim: Simulation) -> list[tuple[int, int]]:
 
 
 def test_without_occlusion_no_occlusion_code_runs() -> None:
-    walled = load_scenario(ROOT / "scenarios" / "gradient.yaml", [_WALLED[1]])
+    walled = load_scenario(ROOT / "scenarios" / "gradient.yaml", [*_OPEN, _WALL])
     assert Simulation(walled.model, walled.trees, [0], steps=1).occlusion is None
     assert Simulation(_gradient().model, _gradient().trees, [0], steps=1).occlusion is not None
 
