@@ -365,9 +365,11 @@ class Occlusion:
         inside = np.flatnonzero((lx1 >= 0) & (lx0 < self.nx) & (ly1 >= 0) & (ly0 < self.ny))
         if not len(inside):
             return out
-        lx0, lx1 = np.maximum(lx0.take(inside), 0), np.minimum(lx1.take(inside), self.nx - 1)
-        ly0, ly1 = np.maximum(ly0.take(inside), 0), np.minimum(ly1.take(inside), self.ny - 1)
-        which = which.take(inside)
+        if len(inside) < len(which):  # some links lie beside the grid: leave them out
+            lx0, lx1, ly0, ly1 = lx0.take(inside), lx1.take(inside), ly0.take(inside), ly1.take(inside)
+            which = which.take(inside)
+        lx0, lx1 = np.maximum(lx0, 0), np.minimum(lx1, self.nx - 1)
+        ly0, ly1 = np.maximum(ly0, 0), np.minimum(ly1, self.ny - 1)
         ends = _ends(links, x, y, which)
         bx0, bx1 = np.minimum(ends[0], ends[2]) - margin, np.maximum(ends[0], ends[2]) + margin
         by0, by1 = np.minimum(ends[1], ends[3]) - margin, np.maximum(ends[1], ends[3]) + margin
