@@ -32,6 +32,7 @@ from swarmbt.world.layout import food_positions, pullers_of, start_poses
 from swarmbt.world.metrics import Metrics
 from swarmbt.world.motion import governor, unicycle
 from swarmbt.world.neighbours import DENSE_UP_TO, find_neighbours
+from swarmbt.world.occlusion import Occlusion
 from swarmbt.world.physics import Physics
 from swarmbt.world.radio import SparseRadio, add_noise, hear, hear_pairs
 from swarmbt.world.senses import OBSTACLE_GAP, sense
@@ -182,6 +183,9 @@ class Simulation:
         self.settling = Settling(self.signals, self.worlds, self.n) if scenario.faults else None
         """How long each gradient takes to settle after robots fail (with faults only)."""
         self.after_found = scenario.stop.after_found
+        sw = scenario.swarm
+        self.occlusion = Occlusion.of_world(scenario.world, sw.comm_range) if sw.occlusion else None
+        """The obstacles and walls that block radio links (``swarm.occlusion``), or ``None``."""
         # pairs this close are what proximity sensing and the motion governor look at
         self.near_range = 3.5 * scenario.swarm.body_radius + 2.0 * scenario.swarm.max_speed
         self.sparse = neighbours == "sparse" or (neighbours == "auto" and self.n > DENSE_UP_TO)
@@ -244,6 +248,7 @@ class Simulation:
         near: NearPairs
         # robots near an obstacle or a non-circular wall: found once, for the senses and the governor
         contacts: Contacts | None = self.arena.contacts(pos_a) if self.arena is not None else None
+        occluded = None if self.occlusion is None else self.occlusion.at(pos_a)
         if self.sparse:
             links = find_neighbours(pos_a, max(sw.comm_range, self.near_range), method="grid")
             near = links.near_pairs(self.near_range)
@@ -252,7 +257,7 @@ class Simulation:
             radio: Radio = hear_pairs(
                 links, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act], step=t,
                 messages=self.messages, world_of=self.world_of, cos=cos_all, sin=sin_all,
-                into=None if full else (act, self.worlds), silent=silent,
+                into=None if full else (act, self.worlds), silent=silent, occluded=occluded,
             )
             if not full:
                 senses = self._scatter_senses(act, senses)
@@ -263,7 +268,7 @@ class Simulation:
             # 2. hear
             radio = hear(pairs, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act],
                          step=t, messages=self.messages, world_of=self.world_of[: len(act) * self.n],
-                         silent=silent)
+                         silent=silent, occluded=occluded)
             if not full:
                 senses, radio = self._scatter(act, senses, radio)
         working = active_rows
