@@ -155,24 +155,9 @@ def test_the_grid_blocks_exactly_what_the_plain_test_blocks(scene: Any, cell: fl
 # -- worlds ---------------------------------------------------------------------------------------------
 
 _SEED = 3
-_OPEN = ["swarm.start_spacing=0.3"]
-
-
-def _wall_through_the_start() -> tuple[np.ndarray, np.ndarray]:
-    """Ends of a wall 2.4 m long laid between two rows of world ``_SEED``'s start cluster (0.3 m
-    lattice, rows 0.26 m apart), 1.5 rows from the nest: robots start on both sides and none on
-    it, so the test holds whether or not robots can walk through obstacles."""
-    plain = load_scenario(ROOT / "scenarios" / "gradient.yaml", _OPEN)
-    pos = Simulation(plain.model, plain.trees, [_SEED], steps=1).pos[0]
-    along = (pos[3] - pos[0]) / np.sqrt(((pos[3] - pos[0]) ** 2).sum())  # a lattice row's direction
-    normal = np.array([-along[1], along[0]])
-    centre = pos[0] + 1.5 * 0.3 * np.sqrt(3.0) / 2.0 * normal
-    side = (pos - centre) @ normal
-    assert np.abs(side).min() > 0.1 and (side > 0).sum() >= 3 and (side < 0).sum() >= 3
-    return centre - 1.2 * along, centre + 1.2 * along
-
-
-_A, _B = _wall_through_the_start()
+_OPEN = ["swarm.start={scatter: {at: [0.0, 0.0], radius: 1.0}}"]
+"""Robots scattered over a disc the wall cuts: they start on both sides of it and none on it."""
+_A, _B = np.array([0.4, -1.5]), np.array([0.4, 1.5])
 _WALL = f"world.obstacles=[{{segment: [{_A.tolist()}, {_B.tolist()}], thickness: 0.02}}]"
 _WALLED = [*_OPEN, "swarm.occlusion=true", _WALL]
 
