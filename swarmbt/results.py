@@ -14,7 +14,7 @@ from typing import Any
 from swarmbt.provenance import provenance
 
 RUN_COLUMNS = ("seed", "found", "time_found", "returned", "return_rate", "found_in_phase", "phases",
-               "state_digest", "steps_run", "switches", "faults", "settling")
+               "state_digest", "steps_run", "switches", "faults", "settling", "stopped_by", "food")
 """The keys of each run in ``run --json``, in order (and the columns of :meth:`RunReport.to_pandas`)."""
 
 
@@ -32,6 +32,11 @@ class RunResult:
     ``{"mode", "robot", "step"}`` (one entry per robot and mode, at the first step it was struck);
     ``settling`` each gradient's settling after a strike, ``{"signal", "after", "steps"}``
     (:mod:`swarmbt.world.settling`). Both are empty for a scenario without faults.
+    ``stopped_by`` names what stopped the world: ``steps`` (the cap) or the stop rule that held
+    (``after_found``, ``returned``, ``food_gone``, ``quiet_for``). ``food`` has one entry per food
+    source, in the scenario's order: ``{"source", "found", "returned", "units_left"}`` -- the
+    source's index, the first step a robot touched it (``None``: never), the units from it dropped
+    at the nest, and the units it has left (``None`` for an endless source).
     """
 
     seed: int
@@ -46,6 +51,8 @@ class RunResult:
     switches: list[dict[str, Any]] = field(default_factory=list)
     faults: list[dict[str, Any]] = field(default_factory=list)
     settling: list[dict[str, Any]] = field(default_factory=list)
+    stopped_by: str | None = None
+    food: list[dict[str, Any]] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -61,6 +68,8 @@ class RunResult:
             "switches": self.switches,
             "faults": self.faults,
             "settling": self.settling,
+            "stopped_by": self.stopped_by,
+            "food": self.food,
         }
 
 

@@ -27,7 +27,8 @@ from swarmbt.results import RunReport, RunResult
 from swarmbt.scenario.model import Scenario
 from swarmbt.world.faults import Faults, FaultState
 from swarmbt.world.geometry import NearPairs, near_pairs, pairwise
-from swarmbt.world.layout import food_positions, pullers_of, start_poses
+from swarmbt.world.food import FoodSources, plain_food
+from swarmbt.world.layout import pullers_of, source_positions, start_poses
 from swarmbt.world.metrics import Metrics
 from swarmbt.world.motion import governor, unicycle
 from swarmbt.world.neighbours import DENSE_UP_TO, find_neighbours
@@ -127,7 +128,12 @@ class Simulation:
         self.world_of = np.repeat(np.arange(self.worlds, dtype=np.intp), self.n)
         self.local = np.tile(np.arange(self.n, dtype=np.intp), self.worlds)
 
-        self.food = food_positions(scenario, self.seeds)
+        sources = source_positions(scenario, self.seeds)
+        self.food = sources[:, 0, :]
+        """(worlds, 2): the centre of each world's first food source."""
+        self.food_sources = None if plain_food(scenario) else FoodSources(scenario, sources, self.n)
+        """Every source's units and what became of them; ``None`` for one endless source (then no
+        food bookkeeping runs at all)."""
         self.pos, self.heading = start_poses(scenario, self.seeds)
         self.physics = Physics(
             self.pos,
@@ -170,6 +176,11 @@ class Simulation:
         self.settling = Settling(self.signals, self.worlds, self.n) if scenario.faults else None
         """How long each gradient takes to settle after robots fail (with faults only)."""
         self.after_found = scenario.stop.after_found
+        self.stop_rules = scenario.stop.rules()
+        self.stopped_by = np.full(self.worlds, "", dtype=object)
+        """Per world: the stop rule that stopped it, ``steps`` for the cap ("" while it runs)."""
+        self.quiet_since = np.zeros(self.worlds, dtype=np.int64)
+        """Per world: the last step a robot changed role or phase (with ``stop.quiet_for`` only)."""
         # pairs this close are what proximity sensing and the motion governor look at
         self.near_range = 3.5 * scenario.swarm.body_radius + 2.0 * scenario.swarm.max_speed
         self.sparse = neighbours == "sparse" or (neighbours == "auto" and self.n > DENSE_UP_TO)
@@ -233,7 +244,9 @@ class Simulation:
         if self.sparse:
             links = find_neighbours(pos_a, max(sw.comm_range, self.near_range), method="grid")
             near = links.near_pairs(self.near_range)
-            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act])
+            touch = self._touching(pos_a, t, act)
+            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act],
+                           None if touch is None else touch.any(axis=2))
             # 2. hear
             radio: Radio = hear_pairs(
                 links, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act], step=t,
@@ -245,7 +258,9 @@ class Simulation:
         else:
             pairs = pairwise(pos_a, head_a, self.near_range, cos_sin)
             near = near_pairs(pairs)
-            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act])
+            touch = self._touching(pos_a, t, act)
+            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act],
+                           None if touch is None else touch.any(axis=2))
             # 2. hear
             radio = hear(pairs, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act],
                          step=t, messages=self.messages, world_of=self.world_of[: len(act) * self.n],
@@ -258,6 +273,8 @@ class Simulation:
             if fs.dead is not None:
                 working = active_rows & ~fs.dead  # a dead robot's blackboard stands still
         self.metrics.observe_food(t, senses.at_food, self.bb["phase"], self.active)
+        if self.food_sources is not None and touch is not None:
+            self._observe_sources(t, touch, act, senses.at_food)
         # 3. signals
         self.signals.update(self.bb, senses, radio, working)
         if self.settling is not None and self.faults is not None:
@@ -274,10 +291,17 @@ class Simulation:
         )
         self.last_ctx = ctx
         phase = self.bb["phase"]
+        quiet = "quiet_for" in self.stop_rules
+        if quiet:
+            role_before, phase_before = self.bb["role"].copy(), phase.copy()
+        if self.food_sources is not None:
+            carrying_before, delivered_before = self.bb["carrying"].copy(), self.bb["delivered"].copy()
         for p, runner in enumerate(self.runners):
             rows = np.flatnonzero(working & (phase == p))
             if len(rows):
                 runner.tick(ctx, rows)
+        if self.food_sources is not None:  # the world hands out the units the robots reached for
+            self.food_sources.settle(self.bb["carrying"], carrying_before, self.bb["delivered"], delivered_before)
         for observer in self._decided:
             observer(self)
         # 5. switch
@@ -310,13 +334,53 @@ class Simulation:
         # 8. record
         self.step_count = t
         self.end_step[self.active] = t
-        if self.after_found is not None:
-            found = self.metrics.time_found >= 0
-            self.active &= ~(found & (t >= self.metrics.time_found + self.after_found))
+        if quiet:
+            changed = (self.bb["role"] != role_before) | (self.bb["phase"] != phase_before)
+            self.quiet_since[changed.reshape(self.worlds, self.n).any(axis=1) & self.active] = t
+        for rule in self.stop_rules:
+            hit = self.active & self._stop_rule_holds(rule, t)
+            self.stopped_by[hit] = rule
+            self.active &= ~hit
         if t >= self.cap:
+            self.stopped_by[self.active] = "steps"
             self.active[:] = False
         for observer in self._observers:
             observer(self)
+
+    def _stop_rule_holds(self, rule: str, t: int) -> NDArray[np.bool_]:
+        """Per world: whether stop rule ``rule`` (:meth:`StopSpec.rules`) holds after step ``t``."""
+        stop = self.scenario.stop
+        if rule == "after_found":
+            assert stop.after_found is not None
+            found = self.metrics.time_found >= 0
+            return found & (t >= self.metrics.time_found + stop.after_found)
+        if rule == "returned":
+            assert stop.returned is not None
+            return np.asarray(self.bb["delivered"].reshape(self.worlds, self.n).sum(axis=1) >= stop.returned)
+        if rule == "food_gone":
+            if self.food_sources is None:  # one endless source (refused when the scenario loads)
+                return np.zeros(self.worlds, dtype=bool)
+            return self.food_sources.gone()
+        if rule == "quiet_for":
+            assert stop.quiet_for is not None
+            return np.asarray(t - self.quiet_since >= stop.quiet_for)
+        raise ValueError(f"unknown stop rule {rule!r}")
+
+    def _touching(self, pos_a: NDArray[np.float64], t: int, act: NDArray[np.intp]) -> NDArray[np.bool_] | None:
+        """(active worlds, n, sources): who touches which food source that is there, or ``None``
+        with one endless source (the senses then test it as they always have)."""
+        if self.food_sources is None:
+            return None
+        return self.food_sources.touching(pos_a, t, act)
+
+    def _observe_sources(self, t: int, touch: NDArray[np.bool_], act: NDArray[np.intp],
+                         at_food: NDArray[np.bool_]) -> None:
+        """Keep who touches which source this step (full batch; a blind robot touches nothing)."""
+        assert self.food_sources is not None
+        full = np.zeros((self.worlds, self.n, self.food_sources.count), dtype=bool)
+        full[act] = touch
+        full &= at_food.reshape(self.worlds, self.n)[:, :, None]
+        self.food_sources.observe(t, full, self.active)
 
     def _subset(self, mask: NDArray[np.bool_], act: NDArray[np.intp]) -> NDArray[np.bool_]:
         """The rows of the active worlds ``act`` of a per-row ``mask``, in order."""
@@ -465,9 +529,19 @@ class Simulation:
                     switches=[s.to_json() for s in self.metrics.switch_stats(w, phase[w * self.n : (w + 1) * self.n])],
                     faults=self.faults.struck(w) if self.faults is not None else [],
                     settling=self.settling.events(w) if self.settling is not None else [],
+                    stopped_by=str(self.stopped_by[w]) or None,
+                    food=self._food_results(w, tf, int(delivered[w])),
                 )
             )
         return out
+
+    def _food_results(self, w: int, time_found: int, delivered: int) -> list[dict[str, Any]]:
+        """World ``w``'s ``food`` entries: per source, when it was found, the units returned from
+        it and the units left (``None`` for an endless source)."""
+        if self.food_sources is not None:
+            return self.food_sources.results(w)
+        return [{"source": 0, "found": time_found if time_found >= 0 else None, "returned": delivered,
+                 "units_left": None}]
 
     def world_view(self, w: int) -> dict[str, Any]:
         """Everything about world ``w`` a picture needs (global view; never given to robots)."""

@@ -1,4 +1,4 @@
-"""Where things start: the food source and the robots' starting cluster around the nest.
+"""Where things start: the food sources and the robots' starting cluster around the nest.
 
 All robots start as a tight hexagonal cluster around the nest (the paper: "all robots start ...
 clustered around the nest"), rotated by a random angle per world and with random headings, drawn
@@ -30,14 +30,33 @@ def pullers_of(local: NDArray[np.intp], n: int, pullers: int) -> NDArray[np.bool
 
 
 def food_positions(scenario: Scenario, seeds: NDArray[np.uint64]) -> NDArray[np.float64]:
-    """(worlds, 2): the food centre of each world."""
-    food = scenario.world.sources[0]
-    if food.bearing == "random":
-        bearing = 2.0 * np.pi * rng.uniform(seeds, 0, _FOOD, 0)
-    else:
-        bearing = np.full(len(seeds), float(food.bearing))
-    sin, cos = pmath.sincos(bearing)
-    return np.stack([food.distance * cos, food.distance * sin], axis=1)
+    """(worlds, 2): the centre of each world's first food source (see :func:`source_positions`)."""
+    return source_positions(scenario, seeds)[:, 0, :]
+
+
+def source_positions(scenario: Scenario, seeds: NDArray[np.uint64]) -> NDArray[np.float64]:
+    """(worlds, sources, 2): the centre of every food source of each world.
+
+    A source is ``at`` a point, or ``distance`` metres from the nest's centre (``world.nest.at``)
+    at ``bearing``. A random bearing is drawn from the world's seed, each source its own draw (the
+    source's index in the list): source 0's draw is the one a single source has always had.
+    """
+    nest = scenario.world.nest.at
+    out = np.empty((len(seeds), len(scenario.world.sources), 2), dtype=np.float64)
+    for k, food in enumerate(scenario.world.sources):
+        if food.at is not None:
+            out[:, k, 0], out[:, k, 1] = food.at
+            continue
+        if food.bearing == "random":
+            bearing = 2.0 * np.pi * rng.uniform(seeds, 0, _FOOD, k)
+        else:
+            bearing = np.full(len(seeds), float(food.bearing))
+        sin, cos = pmath.sincos(bearing)
+        out[:, k, 0], out[:, k, 1] = food.distance * cos, food.distance * sin
+        if nest != (0.0, 0.0):  # the paper's nest at the origin adds nothing (not even to a -0.0)
+            out[:, k, 0] += nest[0]
+            out[:, k, 1] += nest[1]
+    return out
 
 
 def hex_cluster(n: int, spacing: float) -> NDArray[np.float64]:

@@ -1,4 +1,4 @@
-"""Proximity sensors: at the nest, at the food, obstacle ahead; and the pullers' compass.
+"""Proximity sensors: at the nest, at a food source that is there, obstacle ahead; and the pullers' compass.
 
 These are the only facts about the world a robot perceives directly (the paper's "sensors for
 nest, food, and obstacles in direct proximity"). A robot touches the nest or food when its body
@@ -29,19 +29,24 @@ def sense(
     food: NDArray[np.float64],
     near: NearPairs,
     puller: NDArray[np.bool_],
+    at_food: NDArray[np.bool_] | None = None,
 ) -> Senses:
     """Senses for every row (worlds × n flattened).
 
     ``cos_sin`` are the cosines and sines of ``heading`` (the simulation computes them once a step);
     ``near`` the pairs closer than at least the obstacle sensor's reach, from the dense or the
-    sparse geometry alike.
+    sparse geometry alike. ``at_food`` (worlds, n), when given, is who touches a food source that
+    is there (:meth:`swarmbt.world.food.FoodSources.touching`, for several sources, or sources that
+    appear late or run out); without it a robot is at the food when it touches the one endless
+    source at ``food``.
     """
     r = scenario.swarm.body_radius
     d_nest = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)
     at_nest = d_nest <= scenario.world.nest.radius + r
-    fx = pos[:, :, 0] - food[:, None, 0]
-    fy = pos[:, :, 1] - food[:, None, 1]
-    at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.sources[0].radius + r
+    if at_food is None:
+        fx = pos[:, :, 0] - food[:, None, 0]
+        fy = pos[:, :, 1] - food[:, None, 1]
+        at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.sources[0].radius + r
 
     reach = (2.0 + OBSTACLE_GAP) * r
     if near.near_range < reach:
