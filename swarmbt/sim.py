@@ -26,8 +26,8 @@ from swarmbt.phases import PhaseMachine
 from swarmbt.results import RunReport, RunResult
 from swarmbt.scenario.model import Scenario
 from swarmbt.world.faults import Faults, FaultState
-from swarmbt.world.geometry import NearPairs, near_pairs, pairwise
 from swarmbt.world.food import FoodSources, plain_food
+from swarmbt.world.geometry import NearPairs, near_pairs, pairwise
 from swarmbt.world.layout import pullers_of, source_positions, start_poses
 from swarmbt.world.metrics import Metrics
 from swarmbt.world.motion import governor, unicycle
@@ -246,7 +246,7 @@ class Simulation:
             near = links.near_pairs(self.near_range)
             touch = self._touching(pos_a, t, act)
             senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act],
-                           None if touch is None else touch.any(axis=2))
+                           None if touch is None else np.asarray(touch.any(axis=2)))
             # 2. hear
             radio: Radio = hear_pairs(
                 links, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act], step=t,
@@ -260,7 +260,7 @@ class Simulation:
             near = near_pairs(pairs)
             touch = self._touching(pos_a, t, act)
             senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act],
-                           None if touch is None else touch.any(axis=2))
+                           None if touch is None else np.asarray(touch.any(axis=2)))
             # 2. hear
             radio = hear(pairs, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act],
                          step=t, messages=self.messages, world_of=self.world_of[: len(act) * self.n],

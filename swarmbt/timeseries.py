@@ -8,7 +8,8 @@ so a run with a series gives exactly the results (and state digests) of the same
 
 Columns, in order: ``seed``, ``step``, ``phase.<name>`` and ``role.<name>`` (robots in each phase
 and role), ``carrying`` (robots holding a food unit), ``delivered`` (food units home so far, the
-run's ``returned`` at its last step), ``signal.<gradient>`` (robots holding a non-zero value of
+run's ``returned`` at its last step), ``delivered.<k>`` (of those, the units from food source
+``k``, the scenario's ``k``-th source: one column per source), ``signal.<gradient>`` (robots holding a non-zero value of
 each gradient) and ``flood.<name>`` (robots holding each flood). Every value is an integer.
 
 Recorded steps, per world: step 0 (the start), every ``every``-th step, and the world's last step
@@ -38,8 +39,9 @@ SERIES_FORMATS = (".csv", ".parquet")
 
 
 def series_columns(phases: Sequence[str], roles: Sequence[str], gradients: Sequence[str],
-                   floods: Sequence[str]) -> list[str]:
-    """The series' column names for a scenario with these phases, roles and signals."""
+                   floods: Sequence[str], sources: int = 0) -> list[str]:
+    """The series' column names for a scenario with these phases, roles and signals, and
+    ``sources`` food sources."""
     return [
         "seed",
         "step",
@@ -47,6 +49,7 @@ def series_columns(phases: Sequence[str], roles: Sequence[str], gradients: Seque
         *(f"role.{r}" for r in roles),
         "carrying",
         "delivered",
+        *(f"delivered.{k}" for k in range(sources)),
         *(f"signal.{g}" for g in gradients),
         *(f"flood.{f}" for f in floods),
     ]
@@ -70,7 +73,8 @@ class SeriesRecorder:
     def attach(self, sim: Simulation) -> None:
         """Start recording ``sim`` (its step 0 is recorded now); called once per batch."""
         columns = series_columns(sim.machine.names, sim.scenario.swarm.roles,
-                                 [g.name for g in sim.signals.gradients], [f.name for f in sim.signals.floods])
+                                 [g.name for g in sim.signals.gradients], [f.name for f in sim.signals.floods],
+                                 len(sim.scenario.world.sources))
         if self.columns and columns != self.columns:
             raise ValueError("one series cannot mix scenarios with different phases, roles or signals")
         self.columns = columns
@@ -119,6 +123,12 @@ class SeriesRecorder:
         out[:, col] = np.count_nonzero(per_world("carrying"), axis=1)
         out[:, col + 1] = per_world("delivered").sum(axis=1)
         col += 2
+        sources = len(sim.scenario.world.sources)
+        if sim.food_sources is None:  # one endless source: every unit home came from it
+            out[:, col] = out[:, col - 1]
+        else:
+            out[:, col : col + sources] = sim.food_sources.returned if full else sim.food_sources.returned[worlds]
+        col += sources
         for name in [g.name for g in sim.signals.gradients] + [f.name for f in sim.signals.floods]:
             out[:, col] = np.count_nonzero(per_world(name), axis=1)
             col += 1

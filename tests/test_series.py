@@ -71,7 +71,7 @@ def test_columns_are_the_contract_and_follow_the_scenario() -> None:
         "seed", "step",
         "phase.gradient", "phase.sweeper", "phase.random_walk",
         *(f"role.{r}" for r in loaded.model.swarm.roles),
-        "carrying", "delivered",
+        "carrying", "delivered", "delivered.0",
         *(f"signal.{name}" for name, s in loaded.model.signals.items() if s.kind == "gradient"),
         *(f"flood.{name}" for name, s in loaded.model.signals.items() if s.kind == "flood"),
     ]

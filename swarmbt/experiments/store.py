@@ -20,7 +20,7 @@ The layout (``schema_version`` 1; see docs/experiments.md)::
 
     runs(id, sweep, scenario, scenario_file, scenario_hash, grid, food_distance, seed, steps,
          found, time_found, returned, return_rate, found_in_phase, phases, state_digest,
-         steps_run, swarmbt_version, created, switches, faults, settling)
+         steps_run, swarmbt_version, created, switches, faults, settling, stopped_by, food)
     provenance(sweep, fingerprint, swarmbt, python, numpy, pymunk, machine, cpu_features,
                cpu_baseline, document, runs, first_recorded, last_recorded)
     series(run, every, columns, rows, data)
@@ -36,7 +36,10 @@ which is not the same as ``[]``, no switch happened), and gets the column (``ALT
 COLUMN switches TEXT``, NULL in its old rows) when it is next opened for writing or written to.
 Older swarmbt versions leave it NULL in the rows they add. The ``faults`` column (JSON: the robots a
 fault struck, :attr:`RunResult.faults`) and the ``settling`` column (each gradient's settling time
-after a strike, :attr:`RunResult.settling`) are additive in exactly the same way.
+after a strike, :attr:`RunResult.settling`) are additive in exactly the same way, as are
+``stopped_by`` (text: the stop rule that stopped the run, or ``steps``, :attr:`RunResult.stopped_by`)
+and ``food`` (JSON: one ``{source, found, returned, units_left}`` per food source,
+:attr:`RunResult.food`).
 
 The ``series`` table (a sweep's optional time series, ``series: {every: K}``) holds one row per run
 that has one: ``run`` is the run's ``runs.id``; ``columns`` a JSON list of the series' column names
@@ -118,6 +121,8 @@ CREATE TABLE IF NOT EXISTS runs (
     switches        TEXT,
     faults          TEXT,
     settling        TEXT,
+    stopped_by      TEXT,
+    food            TEXT,
     UNIQUE (scenario_hash, seed)
 );
 CREATE INDEX IF NOT EXISTS runs_by_scenario ON runs (scenario, food_distance);
@@ -179,9 +184,11 @@ COLUMNS: tuple[str, ...] = (
     "switches",
     "faults",
     "settling",
+    "stopped_by",
+    "food",
 )
-_JSON_COLUMNS = frozenset({"grid", "phases", "switches", "faults", "settling"})
-ADDITIVE = ("switches", "faults", "settling")
+_JSON_COLUMNS = frozenset({"grid", "phases", "switches", "faults", "settling", "food"})
+ADDITIVE = ("switches", "faults", "settling", "stopped_by", "food")
 """Columns added after the layout's first version: NULL (read as ``None``) where not recorded, and
 added (``ALTER TABLE runs ADD COLUMN … TEXT``) to an older database opened for writing."""
 
@@ -191,7 +198,9 @@ class RunRow:
     """One row of ``runs``: which run (sweep, scenario, hash, grid point, seed) and its metrics.
 
     ``grid`` holds the cell's grid values by dotted key; ``food_distance`` is the scenario's
-    ``world.food.distance`` after the grid (whether or not the grid varies it); ``steps`` is the
+    first food source's distance from the nest after the grid (``Cell.food_distance`` in
+    :mod:`swarmbt.experiments.sweepfile`: its ``world.food.distance``, whether or not the grid varies
+    it); ``steps`` is the
     step cap, ``steps_run`` the steps the world actually ran. ``switches`` lists the run's colony
     switches (``from``, ``to``, ``first``, ``last``, ``spread``, ``robots``, ``left_behind``),
     ``faults`` the robots a fault struck (``mode``, ``robot``, ``step``) and ``settling`` each
@@ -220,6 +229,8 @@ class RunRow:
     switches: list[dict[str, Any]] | None = None
     faults: list[dict[str, Any]] | None = None
     settling: list[dict[str, Any]] | None = None
+    stopped_by: str | None = None
+    food: list[dict[str, Any]] | None = None
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -241,7 +252,7 @@ class RunRow:
         data["grid"] = json.loads(data["grid"])
         data["phases"] = json.loads(data["phases"])
         for name in ADDITIVE:
-            if data[name] is not None:
+            if data[name] is not None and name in _JSON_COLUMNS:
                 data[name] = json.loads(data[name])
         data["found"] = bool(data["found"])
         return cls(**data)
@@ -337,6 +348,8 @@ def row_from_result(
         switches=[dict(s) for s in result.switches],
         faults=[dict(f) for f in result.faults],
         settling=[dict(e) for e in result.settling],
+        stopped_by=result.stopped_by,
+        food=[dict(f) for f in result.food],
     )
 
 
@@ -735,6 +748,8 @@ class ResultsStore:
             "switches": pa.string(),
             "faults": pa.string(),
             "settling": pa.string(),
+            "stopped_by": pa.string(),
+            "food": pa.string(),
         }
         columns: dict[str, list[Any]] = {name: [] for name in COLUMNS}
         for r in self.conn.execute(self._select()):

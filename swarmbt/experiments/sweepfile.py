@@ -251,7 +251,14 @@ class Cell:
 
     @property
     def food_distance(self) -> float:
-        return float(self.loaded.model.world.sources[0].distance)
+        """The report's x-axis: the first food source's distance from the nest's centre -- its
+        ``distance``, or, for a source placed ``at`` a point, that point's distance from the nest.
+        Other sources do not enter it; ``swarmbt report --group-by KEY`` groups by a grid key instead."""
+        world = self.loaded.model.world
+        first = world.sources[0]
+        if first.at is None:
+            return float(first.distance)
+        return math.hypot(first.at[0] - world.nest.at[0], first.at[1] - world.nest.at[1])
 
     @property
     def steps(self) -> int:

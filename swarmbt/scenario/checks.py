@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, Any
 from swarmbt.bt.node import WorldInfo
 from swarmbt.errors import KeyPath, ScenarioError, ScenarioWarning, did_you_mean
 from swarmbt.scenario.explain import combine
+from swarmbt.scenario.food_checks import food_problems
 from swarmbt.scenario.model import Condition, PhaseSpec, Scenario, tree_key
 from swarmbt.scenario.yamlsafe import PositionMap, load_yaml_file
 from swarmbt.world.signals import source_predicates
@@ -452,14 +453,15 @@ def check_scenario(
 
     ``positions`` gains the positions of any library tree that was read.
     """
-    errors = _signal_errors(model) + _phase_errors(model) + _fault_errors(model)
+    food_errors, food_notes = food_problems(model)
+    errors = _signal_errors(model) + _phase_errors(model) + _fault_errors(model) + food_errors
     inline = data.get("trees") or {}
     library = TreeLibrary(inline if isinstance(inline, Mapping) else {}, positions, library_dir)
     notes = [
         f"phases.{p}: phase '{p}' is unreachable: no switch rule leads to it from the initial phase "
         f"'{model.phases.initial}'"
         for p in unreachable_phases(model)
-    ]
+    ] + food_notes
     trees, settings = _parse_trees(model, library, errors, notes)
     if errors:
         raise combine(errors)

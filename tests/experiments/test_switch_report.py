@@ -97,7 +97,7 @@ def has_switches_column(db: Path) -> bool:
 
 
 def test_switches_round_trip_through_the_database_and_its_exports(known_db: Path, tmp_path: Path) -> None:
-    assert COLUMNS[-3:] == ("switches", "faults", "settling")
+    assert COLUMNS[-5:] == ("switches", "faults", "settling", "stopped_by", "food")
     with ResultsStore.open(known_db) as store:
         assert store.rows() == KNOWN  # a list, an empty list and None each come back as they went in
         assert store.export_csv(tmp_path / "runs.csv") == len(KNOWN)
