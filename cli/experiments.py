@@ -31,7 +31,16 @@ from rich.text import Text
 
 from swarmbt.experiments.executors import SweepExecutor
 from swarmbt.experiments.regions import Boundary
-from swarmbt.experiments.report import LOOSE_SYNC_STEPS, NEAR_LIMIT, SYNC_STEPS, Report, Series, Stats, SwitchSynchrony
+from swarmbt.experiments.report import (
+    DISTANCE_KEY,
+    LOOSE_SYNC_STEPS,
+    NEAR_LIMIT,
+    SYNC_STEPS,
+    Report,
+    Series,
+    Stats,
+    SwitchSynchrony,
+)
 from swarmbt.experiments.reproduce import Comparison
 from swarmbt.experiments.runner import ScenarioCount, SweepInterrupted, SweepOutcome, SweepProgress
 from swarmbt.experiments.sweepfile import SeriesSpec, Sweep
@@ -146,6 +155,16 @@ ParquetOpt = Annotated[
 NearOpt = Annotated[
     float,
     typer.Option("--near", help="Food distances up to this many metres make up regions r1–r3.", min=0.0),
+]
+GroupByOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--group-by",
+        help="Run the per-distance tables along this grid key instead of the food distance (e.g. "
+        "world.food.1.distance for a sweep over worlds with several sources).",
+        metavar="KEY",
+        show_default=False,
+    ),
 ]
 ExperimentArg = Annotated[
     str, typer.Argument(help="The published evaluation to rerun (hoff2010).", metavar="EXPERIMENT")
@@ -403,6 +422,7 @@ def report(
     csv: CsvOpt = None,
     parquet: ParquetOpt = None,
     near: NearOpt = NEAR_LIMIT,
+    group_by: GroupByOpt = None,
     debug: DebugOpt = False,
 ) -> None:
     """The paper-style table and Fig. 5 from a results database, and the stored time series.
@@ -414,7 +434,9 @@ def report(
     falls below 50 %, with its 95 % interval) at each swarm size. --plots DIR writes the three figures
     of Fig. 5 as PNG files (and region_boundaries.png for the swarm sizes); --json prints the numbers
     as one JSON document instead of tables. --series (with --plots DIR) also plots the time series a
-    sweep stored (series: {every: K}), one figure per --series-column.
+    sweep stored (series: {every: K}), one figure per --series-column. Runs with several food
+    sources, or finite ones, add a table of results per source; --group-by KEY runs the
+    per-distance tables along another grid key.
 
     Example: `swarmbt report results/hoff2010.sqlite --plots docs/img/hoff2010`
     """
@@ -424,7 +446,7 @@ def report(
         raise FlagError("--series: the figures go into the --plots folder: add --plots DIR")
     if series_column and not series:
         raise FlagError("--series-column: is only meaningful with --series")
-    result = load_report(db, near_limit=near)
+    result = load_report(db, near_limit=near, group_by=group_by)
     stored = _series_summary(db)
     columns: list[str] = []
     if series:
@@ -498,7 +520,7 @@ def print_report(result: Report) -> None:
         return
     console.print(overall_table(result))
     for series in result.series:
-        console.print(distance_table(series))
+        console.print(distance_table(series, result.x_axis))
     reach = [
         f"{s.label} ≥ {result.threshold:.0%} up to {_metres(s.reach)}" for s in result.series
     ]
@@ -509,6 +531,8 @@ def print_report(result: Report) -> None:
             console.print(Text(f"{s.label}: success falls below one half {boundary_phrase(s.boundary)}"),
                           soft_wrap=True)
     print_switches(result)
+    if result.sources:
+        console.print(sources_table(result))
     if result.robustness:
         console.print(robustness_table(result))
     if result.scaling:
@@ -571,10 +595,25 @@ def overall_table(result: Report) -> Table:
     return table
 
 
-def distance_table(series: Series) -> Table:
-    table = Table(title=f"{series.label} by food distance")
+def sources_table(result: Report) -> Table:
+    """Per algorithm and food source: found, when, units returned, and (finite sources) emptied."""
+    table = Table(title="results per food source",
+                  caption="found: runs in which a robot touched the source, and the mean step it first did; "
+                  "returned: mean units home from it per run; emptied: runs that left it with no units")
+    for header in ("algorithm", "source", "runs", "found", "found at", "returned", "emptied"):
+        table.add_column(header, justify="left" if header == "algorithm" else "right")
+    for p in result.sources:
+        table.add_row(p.label, str(p.source), str(p.runs), str(p.found),
+                      "–" if p.found_mean is None else f"{p.found_mean:.0f}", f"{p.returned_mean:.3g}",
+                      "endless" if p.emptied is None else str(p.emptied))
+    return table
+
+
+def distance_table(series: Series, axis: str = DISTANCE_KEY) -> Table:
+    by = "food distance" if axis == DISTANCE_KEY else axis
+    table = Table(title=f"{series.label} by {by}")
     for header, justify in (
-        ("distance (m)", "right"),
+        ("distance (m)" if axis == DISTANCE_KEY else axis, "right"),
         ("runs", "right"),
         ("success", "right"),
         ("time found", "right"),
@@ -812,7 +851,7 @@ def reproduce(
     if comparison.adaptive:
         console.print(adaptive_table(comparison))
     for series in result.series:
-        console.print(distance_table(series))
+        console.print(distance_table(series, result.x_axis))
     print_switches(result)
     if result.robustness:
         console.print(robustness_table(result))

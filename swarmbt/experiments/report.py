@@ -54,9 +54,12 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from swarmbt.errors import ResultsError
+
 from .regions import Boundary, area_weights, boundary
 from .robustness import robustness
 from .scaling import ScalingPoint, scaling
+from .sources import SourceResults, source_results
 from .stats import mean_sd, median, nearest_rank
 from .store import DISTANCE_KEY, PROVENANCE_EXTRA, ResultsStore, RunRow
 
@@ -370,6 +373,10 @@ class Report:
     """The robustness study's points (:func:`swarmbt.experiments.robustness.robustness`), if any."""
     scaling: tuple[ScalingPoint, ...] = ()
     """The scaling study's boundaries per algorithm and swarm size (:func:`.scaling.scaling`), if any."""
+    sources: tuple[SourceResults, ...] = ()
+    """Per algorithm and food source, for scenarios with several sources or finite ones (:mod:`.sources`)."""
+    x_axis: str = DISTANCE_KEY
+    """The grid key the per-distance tables and figures run along (``report --group-by``)."""
 
     def get(self, label: str) -> Series | None:
         for s in self.series:
@@ -399,6 +406,8 @@ class Report:
             "switches_unrecorded": self.switches_unrecorded,
             "robustness": [p.to_json() for p in self.robustness],
             "scaling": [p.to_json() for p in self.scaling],
+            "sources": [p.to_json() for p in self.sources],
+            "x_axis": self.x_axis,
         }
 
     @property
@@ -442,25 +451,48 @@ def build_report(
     source: str | None = None,
     edge: float | None = None,
     whole_limit: float | None = None,
+    group_by: str | None = None,
 ) -> Report:
-    """The report of ``rows``: one series per scenario (and non-distance grid point), in first-seen order."""
+    """The report of ``rows``: one series per scenario (and non-distance grid point), in first-seen order.
+
+    ``group_by`` names a grid key to run the per-distance tables along instead of the food distance
+    (a sweep over worlds with several sources, whose first source's distance says little); every
+    run must have a number for it. The r1–r3 and whole-range numbers stay by food distance.
+    """
     all_rows = list(rows)
+    axis = DISTANCE_KEY if group_by is None else group_by
+
+    def x_of(r: RunRow) -> float:
+        if group_by is None:
+            return r.food_distance
+        v = r.grid.get(group_by)
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            known = sorted({k for row in all_rows for k in row.grid})
+            raise ResultsError(
+                f"--group-by {group_by}: run {r.scenario} seed {r.seed} has "
+                + ("no such grid key" if group_by not in r.grid else f"the value {v!r}, not a number")
+                + f" (grid keys: {', '.join(known) or 'none'})"
+            )
+        return float(v)
+
     # Grid keys that take more than one value within a scenario split it into several series;
     # a key with one value (a sweep that fixes swarm.robots, say) names nothing.
     values: dict[str, dict[str, set[str]]] = {}
     for r in all_rows:
         per_key = values.setdefault(r.scenario, {})
         for k, v in r.grid.items():
-            if k != DISTANCE_KEY:
+            if k not in (DISTANCE_KEY, axis):
                 per_key.setdefault(k, set()).add(json.dumps(v, sort_keys=True))
     varying = {name: {k for k, vs in per_key.items() if len(vs) > 1} for name, per_key in values.items()}
     groups: dict[tuple[str, str], list[RunRow]] = {}
     extras_of: dict[tuple[str, str], dict[str, Any]] = {}
     sweeps: list[str] = []
     versions: set[str] = set()
+    key_of: dict[int, tuple[str, str]] = {}
     for r in all_rows:
         extras = {k: v for k, v in r.grid.items() if k in varying[r.scenario]}
         key = (r.scenario, json.dumps(extras, sort_keys=True))
+        key_of[id(r)] = key
         groups.setdefault(key, []).append(r)
         extras_of.setdefault(key, extras)
         if r.sweep not in sweeps:
@@ -470,7 +502,7 @@ def build_report(
     for key, members in groups.items():
         by_d: dict[float, list[RunRow]] = {}
         for r in members:
-            by_d.setdefault(round(r.food_distance, 9), []).append(r)
+            by_d.setdefault(round(x_of(r), 9), []).append(r)
         per_distance = tuple((d, Stats.of(by_d[d])) for d in sorted(by_d))
         reach = None
         for d, s in per_distance:
@@ -513,6 +545,8 @@ def build_report(
         switches_unrecorded=sum(1 for r in all_rows if r.switches is None),
         robustness=robustness(all_rows),
         scaling=scaling(all_rows, level=threshold),
+        sources=source_results(all_rows, lambda r: _label(key_of[id(r)][0], extras_of[key_of[id(r)]])),
+        x_axis=axis,
     )
 
 
@@ -524,6 +558,7 @@ def load_report(
     keys: set[tuple[str, int]] | None = None,
     edge: float | None = None,
     whole_limit: float | None = None,
+    group_by: str | None = None,
 ) -> Report:
     """The report of the database at ``db`` (only the runs whose (hash, seed) is in ``keys``, if given).
 
@@ -535,7 +570,7 @@ def load_report(
         if keys is not None:
             rows = (r for r in rows if (r.scenario_hash, r.seed) in keys)
         report = build_report(rows, near_limit=near_limit, threshold=threshold, source=str(db), edge=edge,
-                              whole_limit=whole_limit)
+                              whole_limit=whole_limit, group_by=group_by)
         entries = tuple(p for p in store.provenance() if p["sweep"] in report.sweeps)
     unrecorded = None if keys is not None else max(0, report.runs - sum(int(p["runs"]) for p in entries))
     return replace(report, provenance=entries, unrecorded=unrecorded)

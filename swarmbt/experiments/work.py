@@ -11,7 +11,8 @@ their cells apart except by where the food lies. What a batch requires was read 
   the world's own seed by :func:`~swarmbt.world.layout.food_positions`).
 
 So :func:`batch_key` is the scenario without ``world.food.distance`` and ``world.food.bearing``
-(the food centre, placed per world) and without ``name``, ``description``, ``extends`` and ``seed``
+(the food centre, placed per world; only for one endless source -- cells with several sources or
+finite ones never share a batch) and without ``name``, ``description``, ``extends`` and ``seed``
 (which the simulation never reads: the sweep gives every world its seed); cells with equal keys and
 equal trees form a *group*, and a unit takes its worlds from one group. The worker builds the
 simulation from the first cell's scenario and gives each world the food centre of its own cell. A
@@ -75,6 +76,7 @@ from swarmbt.scenario.model import Scenario
 from swarmbt.scenario.yamlsafe import PositionMap
 from swarmbt.sim import MAX_BATCH
 from swarmbt.timeseries import SeriesRecorder
+from swarmbt.world.food import plain_food
 
 from .sweepfile import Sweep
 
@@ -162,6 +164,8 @@ def batch_key(model: Scenario) -> str:
     for key in ("name", "description", "extends", "seed"):
         doc.pop(key, None)
     food = doc.get("world", {}).get("food", {})
+    if not plain_food(model):  # several sources, or ones that run out: placed with their units, per cell
+        food = {}
     food.pop("distance", None)
     food.pop("bearing", None)
     return json.dumps(doc, sort_keys=True, separators=(",", ":"))
