@@ -1,8 +1,11 @@
 """Food: carrying it, picking it up at the food source, dropping it at the nest.
 
-A robot can hold one food unit. The food source is unlimited (the paper, section 4), so picking up
-never runs it out. Dropping at the nest counts one delivery in the robot's own ``delivered`` key,
-from which the run's return rate is measured.
+A robot can hold one food unit. The paper's food source is unlimited (section 4); a source with
+``units`` runs out, but the nodes never see how many units are left: ``pick_up_food`` reaches for a
+unit by setting ``carrying``, and the world (:mod:`swarmbt.world.food`) hands out the units after
+the decide stage, taking back the reach of robots there was no unit left for (the lowest robot
+indices win). Dropping at the nest counts one delivery in the robot's own ``delivered`` key, from
+which the run's return rate is measured; the world remembers which source each unit came from.
 """
 
 from __future__ import annotations

@@ -29,6 +29,7 @@ PLAN: dict[str, tuple[int, dict[str, object]]] = {
     "scenarios/gallery/gradient_then_random_walk.yaml": (1500, {}),
     "scenarios/gallery/search_then_recruit.yaml": (1500, {}),
     "scenarios/gallery/recruit_when_carrying.yaml": (1500, {}),
+    "scenarios/gallery/two_finite_sources.yaml": (1500, {}),
 }
 
 

@@ -492,7 +492,8 @@ class StopSpec(_Model):
     def rules(self) -> list[str]:
         """The names of the rules given, in the order above."""
         names = ("after_found", "returned", "food_gone", "quiet_for")
-        return [k for k in names if getattr(self, k) not in (None, False)]
+        # not `in (None, False)`: 0 == False, and after_found: 0 is a rule
+        return [k for k in names if getattr(self, k) is not None and getattr(self, k) is not False]
 
 
 ROBOT_FAULTS = ("complete", "motor", "radio", "sensors")

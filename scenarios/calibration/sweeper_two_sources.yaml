@@ -2,7 +2,7 @@ name: sweeper_two_sources
 description: >-
   the sweeper alone with two finite sources at different bearings: once the first source the line
   finds is empty, does the line sweep on to the second? (docs/calibration-sweeper.md)
-extends: sweeper.yaml
+extends: ../sweeper.yaml
 steps: 20000
 stop: {after_found: null, food_gone: true}
 world:
