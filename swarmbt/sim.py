@@ -544,12 +544,17 @@ class Simulation:
                  "units_left": None}]
 
     def world_view(self, w: int) -> dict[str, Any]:
-        """Everything about world ``w`` a picture needs (global view; never given to robots)."""
+        """Everything about world ``w`` a picture needs (global view; never given to robots).
+
+        ``food`` is the first source's centre; ``food_sources`` (sources, 2) every source's.
+        """
         rows = slice(w * self.n, (w + 1) * self.n)
         return {
             "positions": self.pos[w].copy(),
             "headings": self.heading[w].copy(),
             "food": self.food[w].copy(),
+            "food_sources": (self.food[w][None, :] if self.food_sources is None
+                             else self.food_sources.positions[w]).copy(),
             "blackboard": {k: self.bb[k][rows].copy() for k in self.bb},
             "step": self.step_count,
             "phases": self.machine.names,

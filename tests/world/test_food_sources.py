@@ -97,7 +97,6 @@ def test_finite_sources_give_the_same_worlds_on_both_executors_and_in_any_batch(
     assert any(f["units_left"] == 0 for r in batched for f in r.food)  # the source did run out
 
 
-@pytest.mark.slow
 def test_the_gallery_empties_both_sources_in_most_worlds_and_every_unit_taken_comes_home() -> None:
     sc = load_scenario(GALLERY)
     results = run_seeds(sc.model, sc.trees, range(10), steps=400)
