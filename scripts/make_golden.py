@@ -30,6 +30,7 @@ PLAN: dict[str, tuple[int, dict[str, object]]] = {
     "scenarios/gallery/search_then_recruit.yaml": (1500, {}),
     "scenarios/gallery/rectangle_corner_nest.yaml": (400, {}),
     "scenarios/gallery/recruit_when_carrying.yaml": (1500, {}),
+    "scenarios/gallery/two_finite_sources.yaml": (1500, {}),
 }
 
 

@@ -1,4 +1,4 @@
-"""Proximity sensors: at the nest, at the food, obstacle ahead; and the pullers' compass.
+"""Proximity sensors: at the nest, at a food source that is there, obstacle ahead; and the pullers' compass.
 
 These are the only facts about the world a robot perceives directly (the paper's "sensors for
 nest, food, and obstacles in direct proximity"). A robot touches the nest or food when its body
@@ -32,13 +32,17 @@ def sense(
     near: NearPairs,
     puller: NDArray[np.bool_],
     contacts: Contacts | None = None,
+    at_food: NDArray[np.bool_] | None = None,
 ) -> Senses:
     """Senses for every row (worlds × n flattened).
 
     ``cos_sin`` are the cosines and sines of ``heading`` (the simulation computes them once a step);
     ``near`` the pairs closer than at least the obstacle sensor's reach, from the dense or the
     sparse geometry alike; ``contacts`` the robots near an obstacle or a non-circular wall
-    (:meth:`swarmbt.world.arena.Arena.contacts`), ``None`` in a world without any.
+    (:meth:`swarmbt.world.arena.Arena.contacts`), ``None`` in a world without any. ``at_food``
+    (worlds, n), when given, is who touches a food source that is there
+    (:meth:`swarmbt.world.food.FoodSources.touching`, for several sources, or sources that appear late
+    or run out); without it a robot is at the food when it touches the one endless source at ``food``.
     """
     r = scenario.swarm.body_radius
     world = scenario.world
@@ -49,9 +53,10 @@ def sense(
         nx = pos[:, :, 0] - world.nest.at[0]
         ny = pos[:, :, 1] - world.nest.at[1]
         at_nest = np.sqrt(nx * nx + ny * ny) <= world.nest.radius + r
-    fx = pos[:, :, 0] - food[:, None, 0]
-    fy = pos[:, :, 1] - food[:, None, 1]
-    at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.sources[0].radius + r
+    if at_food is None:
+        fx = pos[:, :, 0] - food[:, None, 0]
+        fy = pos[:, :, 1] - food[:, None, 1]
+        at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.sources[0].radius + r
 
     reach = (2.0 + OBSTACLE_GAP) * r
     if near.near_range < reach:
