@@ -118,7 +118,7 @@ def _assemble(sim: Simulation, trace: TraceRecorder, poses: list[tuple[NDArray[n
             bb[k][f] = v
     sc = sim.scenario
     return Recording(
-        scenario=sc.name, seed=int(sim.seeds[0]), scene=scene_of(sc.world, sim.food[0]),
+        scenario=sc.name, seed=int(sim.seeds[0]), scene=scene_of(sc.world, sim.world_view(0)["food_sources"]),
         comm_range=sc.swarm.comm_range, body_radius=sc.swarm.body_radius, roles=tuple(sc.swarm.roles),
         phases=tuple(sim.machine.names), trees=list(sim.machine.trees), tables=trace.tables,
         gradients=[g.name for g in sim.signals.gradients], floods=[f.name for f in sim.signals.floods],

@@ -58,7 +58,7 @@ class Frame:
     positions: NDArray[np.float64]
     headings: NDArray[np.float64]
     food: NDArray[np.float64]
-    """(sources, 2): the food positions the simulation gives (today: source 0's); see
+    """(sources, 2): every food source's position, as the simulation placed them; see
     :func:`swarmbt.viz.scene.source_positions` for the others."""
     role: NDArray[np.intp]
     phase: NDArray[np.intp]
@@ -90,7 +90,7 @@ class Frame:
         return cls(
             positions=np.asarray(view["positions"], dtype=np.float64).reshape(n, 2),
             headings=np.asarray(view["headings"], dtype=np.float64).reshape(n),
-            food=np.asarray(view["food"], dtype=np.float64).reshape(-1, 2),
+            food=np.asarray(view.get("food_sources", view["food"]), dtype=np.float64).reshape(-1, 2),
             role=column("role", np.intp, 0),
             phase=column("phase", np.intp, 0),
             puller=column("puller", np.bool_, False),

@@ -164,3 +164,17 @@ def test_the_heard_links_decode_frame_by_frame(recording: Any) -> None:
         got = np.stack([a[ends[f] - counts[f]: ends[f]], b[ends[f] - counts[f]: ends[f]]], axis=1)
         assert np.array_equal(got, frame)
     assert counts.sum() > 0 and (a < b).all()
+
+
+def test_every_food_source_is_drawn_where_the_simulation_put_it() -> None:
+    from swarmbt.sim import Simulation
+    from swarmbt.viz.frame import Frame
+
+    loaded = swarmbt.load(Path(__file__).parent.parent.parent / "scenarios" / "gallery" / "two_finite_sources.yaml",
+                          set={"world.food.1": {"distance": 1.2, "bearing": "random", "units": 3}})
+    sim = Simulation(loaded.model, loaded.trees, [4], steps=1)
+    placed = sim.world_view(0)["food_sources"]
+    assert placed.shape == (2, 2)
+    food = encode(record_world(loaded, seed=4, steps=2), colors={})["world"]["food"]
+    assert [(s["x"], s["y"]) for s in food] == [tuple(p) for p in placed.tolist()]  # a random bearing too
+    assert Frame.from_view(sim.world_view(0)).food.tolist() == placed.tolist()  # snapshots read the same
