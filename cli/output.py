@@ -17,9 +17,10 @@ from rich.console import Console
 from rich.text import Text
 
 
-def out() -> Console:
-    """The console on stdout (tables and summaries)."""
-    return Console(file=sys.stdout, highlight=False)
+def out(width: int | None = None) -> Console:
+    """The console on stdout (tables and summaries); ``width`` overrides the terminal's (or, for a
+    file or a pipe, the default 80 columns)."""
+    return Console(file=sys.stdout, highlight=False, width=width)
 
 
 def err() -> Console:

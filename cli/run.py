@@ -8,13 +8,17 @@ code is 130 (docs/contracts.md).
 
 from __future__ import annotations
 
+import enum
 import math
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+from rich import box
+from rich.measure import Measurement
 from rich.table import Table
 from rich.text import Text
 
@@ -86,6 +90,20 @@ def series_every(text: str | None, series: Path | None) -> int:
     return every
 
 
+class Layout(enum.StrEnum):
+    """How ``run`` draws its tables (``--format``)."""
+
+    table = "table"
+    markdown = "markdown"
+
+
+FormatOpt = Annotated[
+    Layout | None,
+    typer.Option("--format", help="table (default) or markdown: the tables as Markdown, for a file or a report.",
+                 show_default=False),
+]
+
+
 def run(
     scenario: ScenarioArg,
     seed: SeedOpt = None,
@@ -96,6 +114,7 @@ def run(
     as_json: JsonOpt = False,
     series: SeriesOpt = None,
     every_text: SeriesEveryOpt = None,
+    layout: FormatOpt = None,
     debug: DebugOpt = False,
 ) -> None:
     """Run worlds of SCENARIO (seeds SEED … SEED+RUNS-1) and summarise each one.
@@ -103,7 +122,9 @@ def run(
     The table shows, per world: whether and when the food was found, the units returned, the
     return rate, the phase of the robot that found the food, and when the robots switched into
     each phase (first → last step, and the spread). With --json, exactly one JSON document is
-    printed on stdout instead. With --series FILE, the per-step counts of every world (phases,
+    printed on stdout instead; with --format markdown, the tables as Markdown (for a file or a
+    report; a table sent to a file or a pipe is never cut to a terminal's width either). With
+    --series FILE, the per-step counts of every world (phases,
     roles, carrying, delivered, signals) are written to FILE as well; they change no result.
 
     A long run shows a progress bar with an ETA on stderr when stderr is a terminal (not with
@@ -140,7 +161,8 @@ def run(
                 interrupted = exc
                 report = RunReport(scenario=loaded.model.name, runs=exc.results, executor=executor.value,
                                    identity=loaded.identity())
-        _show(loaded, report, as_json=as_json, interrupted=interrupted is not None)
+        _show(loaded, report, as_json=as_json, interrupted=interrupted is not None,
+              layout=layout or Layout.table)
         if recorder is not None and series is not None and interrupted is None:
             written = recorder.write(series)
             # as report's exports do: beside the tables, or on stderr when stdout is one JSON document
@@ -157,7 +179,8 @@ def run(
             raise typer.Exit(EXIT_INTERRUPTED)
 
 
-def _show(loaded: LoadedScenario, report: RunReport, *, as_json: bool, interrupted: bool) -> None:
+def _show(loaded: LoadedScenario, report: RunReport, *, as_json: bool, interrupted: bool,
+          layout: Layout = Layout.table) -> None:
     """The report on stdout: one JSON document, or the tables (none for a run with no world)."""
     if as_json:
         document = report.to_json()
@@ -168,8 +191,16 @@ def _show(loaded: LoadedScenario, report: RunReport, *, as_json: bool, interrupt
     if not report.runs:
         return
     console = output.out()
-    console.print(summary_table(loaded, report))
-    console.print(totals_table(report.to_json().get("summary", {})))
+    table = runs_table(loaded, report)
+    summary = report.to_json().get("summary", {})
+    if layout is Layout.markdown:
+        output.print_text(table.markdown() + "\n\n" + totals_markdown(summary))
+        return
+    for renderable in (table.rich(), totals_table(summary)):
+        if not console.is_terminal:  # a file or a pipe gets the whole table, however wide
+            natural = Measurement.get(console, console.options.update(width=10_000), renderable).maximum
+            console = output.out(width=max(console.width, natural))
+        console.print(renderable)
 
 
 @contextmanager
@@ -196,49 +227,81 @@ def _switch_cell(stats: dict[str, Any] | None) -> str:
     if not stats or stats.get("first") is None:
         return "—"
     first, last, spread = stats.get("first"), stats.get("last"), stats.get("spread")
-    return f"{first} → {_cell(last)} ({_cell(spread)})"
+    return f"{first}→{_cell(last)} ({_cell(spread)})"
 
 
-def summary_table(loaded: LoadedScenario, report: Any) -> Table:
-    """One row per world: seed, found, when, returned, return rate, phase, and phase switch times."""
+@dataclass(frozen=True)
+class RunsTable:
+    """The run table's contents, apart from how it is drawn: a title, the headers (with how each
+    column is aligned), one row of text per world, and a caption for what needs saying."""
+
+    title: str
+    headers: list[tuple[str, str]]
+    rows: list[list[str]]
+    caption: str | None
+
+    def rich(self) -> Table:
+        """For a terminal: no cell is cut short; a header may wrap onto two lines instead."""
+        table = Table(title=self.title, caption=self.caption, box=box.SIMPLE_HEAD)
+        for header, justify in self.headers:
+            # no cell wraps (a step split over two lines reads as two); only the fault list may
+            table.add_column(header, justify=justify, overflow="fold",  # type: ignore[arg-type]
+                             no_wrap=header != "robots struck")
+        for row in self.rows:
+            table.add_row(*row)
+        return table
+
+    def markdown(self) -> str:
+        """A GitHub Markdown table, for a file or a pipe: one line per world, never wrapped."""
+        align = {"right": "---:", "center": ":---:", "left": "---"}
+        lines = [f"**{self.title}**", "", "| " + " | ".join(h for h, _ in self.headers) + " |",
+                 "|" + "|".join(align[j] for _, j in self.headers) + "|"]
+        lines += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in self.rows]
+        if self.caption:
+            lines += ["", *(f"{line}  " for line in self.caption.splitlines())]
+        return "\n".join(lines)
+
+
+def runs_table(loaded: LoadedScenario, report: Any) -> RunsTable:
+    """One row per world: seed, when food was found, returned, return rate, the finding robot's
+    phase, when robots switched into each phase, and (where it applies) switches back into the
+    initial phase, phase changes per robot, and robots struck by faults."""
     initial = loaded.model.phases.initial
     phases = [p for p in loaded.model.phases.phases if p != initial]
     title = f"{report.scenario}: {len(report.runs)} world{'s' if len(report.runs) != 1 else ''}"
-    table = Table(title=title, caption="phase columns: first → last step a robot switched in (spread)")
-    for header, justify in (
-        ("seed", "right"),
-        ("found", "center"),
-        ("time found", "right"),
-        ("returned", "right"),
-        ("return rate", "right"),
-        ("found in phase", "left"),
-    ):
-        table.add_column(header, justify=justify)  # type: ignore[arg-type]
-    for phase in phases:
-        table.add_column(f"→ {phase}", justify="right")
+    headers = [("seed", "right"), ("found", "right"), ("returned", "right"), ("rate", "right"),
+               ("in phase", "left")]
+    headers += [(f"→ {phase}", "right") for phase in phases]
     # a colony that switches back into its initial phase: when, and how often robots changed phase
     back = any(s.get("to") == initial for r in report.runs for s in r.switches)
     if back:
-        table.add_column(f"→ {initial} (back)", justify="right")
-        table.add_column("phase changes max / mean", justify="right")
+        headers += [(f"→ {initial} (back)", "right"), ("phase changes max / mean", "right")]
     faulty = bool(loaded.model.faults)
     if faulty:
-        table.add_column("robots struck", justify="left")
+        headers.append(("robots struck", "left"))
+    rows = []
     for r in report.runs:
-        struck = [_struck_cell(r.faults)] if faulty else []
-        returns = [_back_cell(r.switches, initial), _changes_cell(r.phase_changes)] if back else []
-        table.add_row(
+        rows.append([
             str(r.seed),
-            _cell(r.found),
-            _cell(r.time_found),
+            _cell(r.time_found) if r.found else "no",
             _cell(r.returned),
             _cell(r.return_rate, "{:.4f}"),
             _cell(r.found_in_phase),
             *(_switch_cell(r.phases.get(p)) for p in phases),
-            *returns,
-            *struck,
-        )
-    return table
+            *([_back_cell(r.switches, initial), _changes_cell(r.phase_changes)] if back else []),
+            *([_struck_cell(r.faults)] if faulty else []),
+        ])
+    notes = []
+    if phases:
+        notes.append("→ phase: first→last step a robot switched in (spread)")
+    if back:
+        notes.append(f"(back): switches into {initial}, first→last (occurrences)")
+    return RunsTable(title, headers, rows, "\n".join(notes) or None)
+
+
+def summary_table(loaded: LoadedScenario, report: Any) -> Table:
+    """The run table as a rich table (:func:`runs_table`)."""
+    return runs_table(loaded, report).rich()
 
 
 def _back_cell(switches: list[dict[str, Any]], initial: str) -> str:
@@ -249,7 +312,7 @@ def _back_cell(switches: list[dict[str, Any]], initial: str) -> str:
         return "—"
     first = min(int(s["first"]) for s in into)
     last = max(int(s["last"]) for s in into)
-    return f"{first} → {last} ({len(into)}×)"
+    return f"{first}→{last} ({len(into)}×)"
 
 
 def _changes_cell(changes: dict[str, Any]) -> str:
@@ -270,6 +333,13 @@ def _summary_value(value: Any) -> str:
     if isinstance(value, dict):
         return ", ".join(f"{k}: {v}" for k, v in value.items()) or "—"
     return _cell(value)
+
+
+def totals_markdown(summary: dict[str, Any]) -> str:
+    """The summary as a two-column Markdown table."""
+    lines = ["| summary | |", "|---|---:|"]
+    lines += [f"| {key.replace('_', ' ')} | {_summary_value(value)} |" for key, value in summary.items()]
+    return "\n".join(lines)
 
 
 def totals_table(summary: dict[str, Any]) -> Table:
