@@ -61,7 +61,8 @@ def test_an_obstacle_outside_the_arena_is_refused() -> None:
 
 
 def test_a_divider_touching_the_wall_is_inside() -> None:
-    text = _text("  arena: {rectangle: {width: 4, height: 3}}\n  obstacles:\n    - {segment: [[1, -1.5], [1, 0.5]]}\n")
+    text = _text("  arena: {rectangle: {width: 4, height: 3}}\n  food: {at: [-1, -1]}\n"
+                 "  obstacles:\n    - {segment: [[1, -1.5], [1, 0.5]]}\n")
     assert load_scenario_text(text).model.world.obstacles[0].kind == "segment"
 
 
@@ -101,7 +102,8 @@ def test_the_cli_reports_a_bad_world_with_exit_code_2(tmp_path: Path) -> None:
 
 
 def test_disc_problem_names_what_a_disc_meets() -> None:
-    world = load_scenario_text(_text("  arena: {rectangle: {width: 4, height: 3}}\n  obstacles:\n"
+    world = load_scenario_text(_text("  arena: {rectangle: {width: 4, height: 3}}\n  food: {at: [-1, -1]}\n"
+                                     "  obstacles:\n"
                                "    - {polygon: [[0.5, 0], [1.5, 0], [1.5, 1], [0.5, 1]]}\n")).model.world
     assert disc_problem(world, (-1.0, -1.0), 0.2) is None
     assert "obstacle 0" in (disc_problem(world, (1.0, 0.5), 0.1) or "")  # inside the polygon

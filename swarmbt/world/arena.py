@@ -177,7 +177,7 @@ class Arena:
         for c in range(m):
             ax, ay, bx, by = (float(v[c]) for v in (self.caps.ax, self.caps.ay, self.caps.bx, self.caps.by))
             hw = float(self.caps.hw[c])
-            length = math.hypot(bx - ax, by - ay)
+            length = math.sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay))
             if length == 0.0:  # a disc: points on its rim
                 count = max(8, math.ceil(2.0 * math.pi * hw / self.spacing) + 1)
                 sin, cos = pmath.sincos(2.0 * math.pi * np.arange(count) / count)
