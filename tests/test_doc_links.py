@@ -269,3 +269,58 @@ def test_every_default_the_scenario_format_page_quotes_is_the_models() -> None:
         if isinstance(value, tuple):
             value = list(value)
         assert shown == value, f"docs/scenario-format.md: {section}.{key} defaults to {default}; the model: {value!r}"
+
+
+# -- figures the pages quote that the project holds elsewhere ---------------------------------------
+
+GOLDEN = ROOT / "tests" / "golden" / "digests.json"
+# "27 golden digests", "27 of 27 golden digests", "golden digests: 27 of 27", "21 of 21 digests"
+DIGEST_COUNT = re.compile(
+    r"\b(\d+)(?: of (\d+))?(?: [\w-]+)? (?:golden )?digests\b|\bgolden digests\W{1,3}(\d+)(?: of (\d+))?", re.I)
+
+
+def _digest_counts(text: str) -> list[int]:
+    """Every count of golden digests a page's text quotes (both numbers of an "N of N")."""
+    return [int(n) for match in DIGEST_COUNT.finditer(text) for n in match.groups() if n]
+
+
+def test_every_quoted_count_of_golden_digests_is_the_files() -> None:
+    import json
+
+    held = len(json.loads(GOLDEN.read_text(encoding="utf-8")))
+    bad = [f"{page.relative_to(ROOT)}: {n}" for page in PAGES if page.name != "history.md"
+           for n in _digest_counts(page.read_text(encoding="utf-8")) if n != held]
+    assert bad == [], f"tests/golden/digests.json holds {held} digests"
+
+
+def test_the_digest_count_check_finds_a_stale_count() -> None:
+    assert _digest_counts("all 27 of 27 golden digests; 21 digests; golden digests: 5 of 27") == [
+        27, 27, 21, 5, 27]
+    assert _digest_counts("the state digests of 3 seeds") == []
+
+
+# "`spring_a` (3.75)", "`spring_a` is 3.75", "`spring_a` defaults to 3.75", "`spring_a`: 3.75"
+TREE_DEFAULT = re.compile(r"`(\w+)`(?: \(| is | defaults to |: )(-?\d+(?:\.\d+)?)\b")
+
+
+def test_every_tree_parameter_default_the_docs_quote_is_the_trees() -> None:
+    import json
+
+    result = CliRunner().invoke(app, ["trees", "--json"])
+    assert result.exit_code == 0, result.output
+    defaults: dict[str, set[float]] = {}
+    for tree in json.loads(result.output)["trees"]:
+        for name, param in tree["params"].items():
+            defaults.setdefault(name, set()).add(float(param["default"]))
+    assert "spring_a" in defaults
+    bad, checked = [], 0
+    for page in PAGES:
+        if page.name == "history.md":  # dated entries quote the values of their day
+            continue
+        for name, value in TREE_DEFAULT.findall(_without_code_blocks(page.read_text(encoding="utf-8"))):
+            if name in defaults:
+                checked += 1
+                if float(value) not in defaults[name]:
+                    bad.append(f"{page.relative_to(ROOT)}: `{name}` {value}, the trees: {sorted(defaults[name])}")
+    assert checked >= 5, "the quotes of tree-parameter defaults were not found"
+    assert bad == []
