@@ -495,13 +495,20 @@ def scale_case(
 # -- occlusion -------------------------------------------------------------------------------------------
 
 
+def walls_reach(robots: int, spacing: float) -> float:
+    """How far from the nest :func:`walls` scatters its walls: a little beyond the rim of the
+    hexagonal cluster of ``robots`` spaced ``spacing`` apart."""
+    return 1.2 * spacing * (robots / 3.0) ** 0.5
+
+
 def walls(robots: int, spacing: float, count: int, *, length: float = 1.0) -> list[dict[str, Any]]:
     """``count`` segment obstacles ``length`` long, scattered over the start cluster of ``robots``
     spaced ``spacing`` apart (and a little beyond it), where the robots and their links are: a
     fixed draw, the same every run (the bench's layout, not a world's state)."""
     draw = np.random.default_rng(2010)
-    reach = 1.2 * spacing * (robots / 3.0) ** 0.5  # a little beyond the hexagonal cluster's rim
-    radius = reach * np.sqrt(draw.uniform(0.0, 1.0, count))
+    reach = walls_reach(robots, spacing)
+    # centres at least a wall's length from the nest, so that no wall touches it
+    radius = np.sqrt(draw.uniform((length / reach) ** 2, 1.0, count)) * reach
     where = draw.uniform(0.0, 2.0 * np.pi, count)
     turn = draw.uniform(0.0, np.pi, count)
     cx, cy = radius * np.cos(where), radius * np.sin(where)
@@ -532,10 +539,17 @@ def occlusion_step(
     comm_range = load_scenario(folder / f"{name}.yaml", [], library_dir=library_dir).model.swarm.comm_range
     sized = scaled(robots, comm_range)
     obstacles = walls(robots, 0.3 * comm_range, segments)
-    placed = f"world.obstacles={json.dumps(obstacles)}"  # JSON is YAML: an ordinary override
+    reach = walls_reach(robots, 0.3 * comm_range)
+    placed = [
+        f"world.obstacles={json.dumps(obstacles)}",  # JSON is YAML: an ordinary override
+        # the robots scattered among the walls (a start cluster may not overlap one), the food
+        # beyond them (its ring may not cross one)
+        f"swarm.start={json.dumps({'scatter': {'at': [0.0, 0.0], 'radius': reach}})}",
+        f"world.food={json.dumps({'distance': 1.2 * reach, 'bearing': 0.0})}",
+    ]
     sims = {}
     for mode in ("off", "on"):
-        loaded = load_scenario(folder / f"{name}.yaml", [*sized, placed, f"swarm.occlusion={mode == 'on'}"],
+        loaded = load_scenario(folder / f"{name}.yaml", [*sized, *placed, f"swarm.occlusion={mode == 'on'}"],
                                library_dir=library_dir)
         sims[mode] = Simulation(loaded.model, loaded.trees, [0], steps=10**9)
     for _ in range(warmup):

@@ -174,13 +174,16 @@ def test_bench_run_all_reports_each_measured_piece() -> None:
     settings = Settings(worlds=2, robots=6, crowd=12, world_steps=QUICK.world_steps, checkpoints=(50, 100),
                         ticks_small=(2, 1), ticks_large=(2, 1), scale=(30, 40), scale_steps=(2, 2))
     swarmbt.bench.run_all(True, settings=settings, progress=lambda d, t, what: calls.append((d, t, what)))
-    total = 2 * 4 * 2 + 3 + 2  # two batches × four paper trees × two checkpoints, three world-step figures, two scales
+    # two batches × four paper trees × two checkpoints, three world-step figures, the obstacles
+    # figure, two scales and the occlusion figure
+    total = 2 * 4 * 2 + 3 + 1 + 2 + 1
     assert {t for _, t, _ in calls} == {total}
     done = [d for d, _, _ in calls]
     assert done[0] == 0 and done[-1] == total
     assert all(b - a in (0, 1) for a, b in itertools.pairwise(done))
     assert calls[0][2] == "executors 1 × 6: gradient"
-    assert calls[-1][2] == "scale: one world of 40 robots"
+    assert calls[-1][2].startswith("occlusion: one world of 30 robots")
+    assert any(what == "scale: one world of 40 robots" for _, _, what in calls)
     assert any(what == "world step 1 × 12" for _, _, what in calls)
 
 
