@@ -31,6 +31,8 @@ PLAN: dict[str, tuple[int, dict[str, object]]] = {
     "scenarios/gallery/rectangle_corner_nest.yaml": (400, {}),
     "scenarios/gallery/recruit_when_carrying.yaml": (1500, {}),
     "scenarios/gallery/two_finite_sources.yaml": (1500, {}),
+    "scenarios/gallery/switch_back_when_food_runs_out.yaml": (800, {}),
+    "scenarios/gallery/ping_pong_fixed.yaml": (800, {}),
 }
 
 
