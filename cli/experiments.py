@@ -704,8 +704,25 @@ def _boundary_end(x: float) -> str:
     return f"{x:.2f} m"
 
 
+def repeats_table(result: Report) -> Table | None:
+    """Switches some world took more than once (every occurrence counted), or ``None`` if none was."""
+    if not any(r.repeated for r in result.repeats):
+        return None
+    table = Table(title="switches taken more than once", caption="repeated: worlds that took the switch again "
+                  "after switching back; most: occurrences in one world; phase changes: of one robot, most / mean")
+    for header, justify in (("algorithm", "left"), ("switch", "left"), ("worlds", "right"), ("repeated", "right"),
+                            ("most", "right"), ("phase changes", "right")):
+        table.add_column(header, justify=justify)  # type: ignore[arg-type]
+    for r in result.repeats:
+        mean = "—" if r.phase_changes_mean is None else f"{r.phase_changes_mean:.2f}"
+        table.add_row(r.scenario, f"{r.source} → {r.target}", str(r.worlds), str(r.repeated), str(r.most),
+                      f"{'—' if r.phase_changes_max is None else r.phase_changes_max} / {mean}")
+    return table
+
+
 def print_switches(result: Report) -> None:
-    """One switch synchrony table per algorithm that switches, and how many runs have none recorded."""
+    """One switch synchrony table per algorithm that switches, how many runs have none recorded,
+    and the switches some world took more than once."""
     console = output.out()
     for table in switch_tables(result):
         console.print(table)
@@ -716,6 +733,9 @@ def print_switches(result: Report) -> None:
                  "before swarmbt recorded switches)"),
             soft_wrap=True,
         )
+    repeats = repeats_table(result)
+    if repeats is not None:
+        console.print(repeats)
 
 
 def switch_tables(result: Report) -> list[Table]:

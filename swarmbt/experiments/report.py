@@ -34,8 +34,10 @@ those worlds whose spread was at most ``SYNC_STEPS`` (20) steps, and how many le
 in ``from`` at the end of the run. The 95th percentile is the nearest-rank one: of ``n`` spreads in
 increasing order, the ``ceil(0.95 n)``-th. Runs recorded before swarmbt stored switches
 (``switches`` NULL) are left out of these numbers and counted as not recorded: they are not runs
-without a switch. Only each switch's first occurrence (``occurrence`` 0) is counted: a colony that
-switches back and later switches the same way again adds no second entry to these tables.
+without a switch. Only each switch's first occurrence (``occurrence`` 0) is counted there: a colony that
+switches back and later switches the same way again adds no second entry to these tables; every
+occurrence is counted in :class:`RepeatedSwitch` instead (how many worlds took a switch more than
+once, and the phase changes per robot).
 
 When the runs vary the swarm size (the grid's ``swarm.robots``), the report also gives each
 algorithm's boundary at each size, for the scaling study (:mod:`.scaling`).
@@ -69,6 +71,7 @@ __all__ = [
     "LOOSE_SYNC_STEPS",
     "NEAR_LIMIT",
     "SYNC_STEPS",
+    "RepeatedSwitch",
     "Report",
     "Series",
     "Stats",
@@ -79,6 +82,7 @@ __all__ = [
     "mean_sd",
     "median",
     "nearest_rank",
+    "repeated_switches",
     "switch_synchrony",
 ]
 
@@ -357,6 +361,61 @@ def switch_synchrony(rows: Iterable[RunRow]) -> tuple[SwitchSynchrony, ...]:
 
 
 @dataclass(frozen=True)
+class RepeatedSwitch:
+    """How often one colony switch of one algorithm recurred: every occurrence counted.
+
+    ``worlds`` took the switch at all, ``repeated`` took it more than once (a colony that switched
+    back and then the same way again), ``most`` is the most occurrences in one world, and
+    ``phase_changes_max`` / ``phase_changes_mean`` are the most phase changes of one robot and the
+    mean over the runs of each run's mean, over the algorithm's runs that record them (an
+    oscillating colony shows there).
+    """
+
+    scenario: str
+    source: str
+    target: str
+    worlds: int
+    repeated: int
+    most: int
+    phase_changes_max: int | None
+    phase_changes_mean: float | None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"scenario": self.scenario, "from": self.source, "to": self.target, "worlds": self.worlds,
+                "repeated": self.repeated, "most": self.most, "phase_changes_max": self.phase_changes_max,
+                "phase_changes_mean": self.phase_changes_mean}
+
+
+def repeated_switches(rows: Iterable[RunRow]) -> tuple[RepeatedSwitch, ...]:
+    """Per algorithm (first-seen order) and switch (by the earliest step a world took it), how many
+    worlds took it and how many more than once: the occurrences the synchrony tables leave out."""
+    by_scenario: dict[str, list[RunRow]] = {}
+    for r in rows:
+        if r.switches is not None:
+            by_scenario.setdefault(r.scenario, []).append(r)
+    out: list[RepeatedSwitch] = []
+    for scenario, members in by_scenario.items():
+        counts: dict[tuple[str, str], list[int]] = {}
+        earliest: dict[tuple[str, str], int] = {}
+        for r in members:
+            here: dict[tuple[str, str], int] = {}
+            for sw in r.switches or ():
+                kind = (str(sw["from"]), str(sw["to"]))
+                here[kind] = here.get(kind, 0) + 1
+                earliest[kind] = min(earliest.get(kind, int(sw["first"])), int(sw["first"]))
+            for kind, times in here.items():
+                counts.setdefault(kind, []).append(times)
+        changes = [r.phase_changes for r in members if r.phase_changes]
+        most_changes = max((int(c.get("max", 0)) for c in changes), default=None)
+        mean_changes = sum(float(c.get("mean", 0.0)) for c in changes) / len(changes) if changes else None
+        for kind in sorted(counts, key=lambda k: (earliest[k], k)):
+            per_world = counts[kind]
+            out.append(RepeatedSwitch(scenario, kind[0], kind[1], len(per_world), sum(1 for v in per_world if v > 1),
+                                      max(per_world), most_changes, mean_changes))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
 class Report:
     """Every series of a results database and what the numbers were computed over."""
 
@@ -379,6 +438,8 @@ class Report:
     """The synchrony of every colony switch that occurs (see :func:`switch_synchrony`)."""
     switches_unrecorded: int = 0
     """Runs whose switches were not recorded (made before swarmbt recorded them)."""
+    repeats: tuple[RepeatedSwitch, ...] = ()
+    """Every occurrence of every switch counted (see :func:`repeated_switches`)."""
     robustness: tuple[Any, ...] = ()
     """The robustness study's points (:func:`swarmbt.experiments.robustness.robustness`), if any."""
     scaling: tuple[ScalingPoint, ...] = ()
@@ -414,6 +475,7 @@ class Report:
             "provenance": [dict(p) for p in self.provenance],
             "switches": [s.to_json() for s in self.switches],
             "switches_unrecorded": self.switches_unrecorded,
+            "repeated_switches": [r.to_json() for r in self.repeats],
             "robustness": [p.to_json() for p in self.robustness],
             "scaling": [p.to_json() for p in self.scaling],
             "sources": [p.to_json() for p in self.sources],
@@ -553,6 +615,7 @@ def build_report(
         source=source,
         switches=switch_synchrony(all_rows),
         switches_unrecorded=sum(1 for r in all_rows if r.switches is None),
+        repeats=repeated_switches(all_rows),
         robustness=robustness(all_rows),
         scaling=scaling(all_rows, level=threshold),
         sources=source_results(all_rows, lambda r: _label(key_of[id(r)][0], extras_of[key_of[id(r)]])),
