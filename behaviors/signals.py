@@ -109,15 +109,9 @@ class HearsSignal(Node):
         return verdict(heard.any(hit))
 
 
-@register
-class EmitFlood(Node):
-    """Raise flood ``signal`` on this robot; always SUCCESS.
+class _FloodAction(Node):
+    """What raising and lowering share: one parameter, the flood, checked to be one."""
 
-    The robot broadcasts the flood from the end of this step (if its role relays it), and every
-    robot that hears it raises it too, so the command crosses the swarm one hop per step.
-    """
-
-    name = "emit_flood"
     kind = "action"
     primary = "signal"
 
@@ -128,6 +122,17 @@ class EmitFlood(Node):
 
     def setup(self, world: WorldInfo) -> None:
         require_signal(world, self.params.signal, "signal", ("flood",))
+
+
+@register
+class EmitFlood(_FloodAction):
+    """Raise flood ``signal`` on this robot; always SUCCESS.
+
+    The robot broadcasts the flood from the end of this step (if its role relays it), and every
+    robot that hears it raises it too, so the command crosses the swarm one hop per step.
+    """
+
+    name = "emit_flood"
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         name = self.params.signal
@@ -141,7 +146,7 @@ class EmitFlood(Node):
 
 
 @register
-class LowerFlood(Node):
+class LowerFlood(_FloodAction):
     """Lower flood ``signal`` on this robot; always SUCCESS.
 
     A lowered flood crosses the swarm one hop per step, as a raise does, and every robot that
@@ -158,16 +163,6 @@ class LowerFlood(Node):
     """
 
     name = "lower_flood"
-    kind = "action"
-    primary = "signal"
-
-    class Params(NodeParams):
-        signal: str = Field(description="a flood declared under signals:")
-
-    params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_signal(world, self.params.signal, "signal", ("flood",))
 
     def blackboard_keys(self) -> dict[str, KeySpec]:
         return flood_version_keys(self.params.signal)
