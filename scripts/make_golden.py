@@ -31,6 +31,7 @@ PLAN: dict[str, tuple[int, dict[str, object]]] = {
     "scenarios/gallery/rectangle_corner_nest.yaml": (400, {}),
     "scenarios/gallery/recruit_when_carrying.yaml": (1500, {}),
     "scenarios/gallery/two_finite_sources.yaml": (1500, {}),
+    "scenarios/gallery/wall_between_nest_and_food.yaml": (600, {}),
 }
 
 
