@@ -168,12 +168,12 @@ def test_run_prints_a_row_per_world(fake_sim: dict[str, Any]) -> None:
     out = result.stdout
     assert "tiny: 2 worlds" in out
     assert "→ rest" in out  # a column for each non-initial phase
-    assert "120 → 130 (10)" in out
+    assert "120→130 (10)" in out
     assert "0.0375" in out
     assert "321" in out
     rows = [line for line in out.splitlines() if re.match(r"^\W*[78]\W", line)]
     assert len(rows) == 2
-    assert "yes" in rows[0] and "no" in rows[1]
+    assert rows[0].split()[1] == "321" and rows[1].split()[1] == "no"  # found: the step, or no
     assert "success rate" in out
 
 

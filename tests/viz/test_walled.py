@@ -39,6 +39,7 @@ def walled() -> LoadedScenario:
 def walled_view(start_view: dict[str, Any]) -> dict[str, Any]:
     view = placed(start_view, POSITIONS, role=ROLE)
     view["food"] = np.asarray(FOOD)
+    view["food_sources"] = np.asarray(FOOD, dtype=np.float64).reshape(-1, 2)  # as a simulation of it gives
     return view
 
 
