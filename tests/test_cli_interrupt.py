@@ -341,7 +341,7 @@ def test_sigterm_on_a_terminal_stops_the_bar_and_prints_the_finished_worlds(tmp_
         os.close(leader)
     assert "steps eta" in shown
     assert code == 130
-    seeds = [int(m) for m in re.findall(r"^│\s+(\d+) │", out, re.M)]
+    seeds = [int(m) for m in re.findall(r"^\s+(\d+)\s{2,}", out, re.M)]  # a row starts with its seed
     assert seeds == [r["seed"] for r in quick]
     assert f"standing: {len(quick)} worlds" in out
     assert f"interrupted by SIGTERM: {len(quick)} of 8 worlds had finished and are shown" in rest
