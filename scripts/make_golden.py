@@ -33,6 +33,7 @@ PLAN: dict[str, tuple[int, dict[str, object]]] = {
     "scenarios/gallery/two_finite_sources.yaml": (1500, {}),
     "scenarios/gallery/switch_back_when_food_runs_out.yaml": (800, {}),
     "scenarios/gallery/ping_pong_fixed.yaml": (800, {}),
+    "scenarios/gallery/wall_between_nest_and_food.yaml": (600, {}),
 }
 
 
