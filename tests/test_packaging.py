@@ -40,6 +40,9 @@ def test_wheel_holds_only_the_swarmbt_namespace(wheel: Path) -> None:
     assert "swarmbt/behaviors/__init__.py" in names and "swarmbt/cli/app.py" in names
     assert "swarmbt/scenarios/adaptive.yaml" in names and "swarmbt/trees/gradient.yaml" in names
     assert not any(n.startswith(("behaviors/", "cli/", "scenarios/")) for n in names)
+    shipped = {f"swarmbt/scenarios/{p.relative_to(ROOT / 'scenarios').as_posix()}"
+               for p in (ROOT / "scenarios").rglob("*.yaml")}
+    assert shipped <= set(names), f"scenario files missing from the wheel: {sorted(shipped - set(names))}"
 
 
 def test_editable_install_serves_the_repository_folders() -> None:
