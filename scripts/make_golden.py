@@ -15,7 +15,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from swarmbt.golden import GoldenEntry, compute, read_entries, write_entries
+from swarmbt.golden import GoldenEntry, compute, fingerprint, read_entries, write_entries
+from swarmbt.model_version import GOLDEN_FINGERPRINT, MODEL_VERSION
 
 ROOT = Path(__file__).resolve().parent.parent
 FILE = ROOT / "tests" / "golden" / "digests.json"
@@ -53,12 +54,23 @@ def main() -> int:
             print(f"differs: {e.scenario} seed {e.seed} steps {e.steps} {e.set}: {g} != {e.state_digest}")
         print(f"{len(entries) - len(bad)} of {len(entries)} golden digests reproduced")
         return 1 if bad else 0
+    before = {_key(e): e.state_digest for e in read_entries(FILE)} if FILE.exists() else {}
     entries = planned()
     digests = compute(entries, ROOT)
     done = [GoldenEntry(e.scenario, e.seed, e.steps, e.set, d) for e, d in zip(entries, digests, strict=True)]
     write_entries(FILE, done)
     print(f"wrote {len(done)} golden digests to {FILE.relative_to(ROOT)}")
+    moved = [e for e in done if _key(e) in before and before[_key(e)] != e.state_digest]
+    if moved:
+        print(f"{len(moved)} existing digests changed: trajectories moved, so raise MODEL_VERSION "
+              f"(now {MODEL_VERSION}) in swarmbt/model_version.py")
+    if fingerprint(done) != GOLDEN_FINGERPRINT:
+        print(f"set GOLDEN_FINGERPRINT in swarmbt/model_version.py to {fingerprint(done)}")
     return 0
+
+
+def _key(e: GoldenEntry) -> str:
+    return f"{e.scenario} {e.seed} {e.steps} {sorted(e.set.items())}"
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ time.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -66,3 +67,10 @@ def compute(entries: Sequence[GoldenEntry], root: Path) -> list[str]:
         for k, result in zip(members, results, strict=True):
             digests[k] = result.state_digest
     return digests
+
+
+def fingerprint(entries: Iterable[GoldenEntry]) -> str:
+    """SHA-256 of the entries' canonical JSON, in a fixed order: the reference trajectories that
+    :data:`swarmbt.model_version.MODEL_VERSION` stands for (``GOLDEN_FINGERPRINT`` there)."""
+    rows = sorted(json.dumps(e.to_json(), sort_keys=True, separators=(",", ":")) for e in entries)
+    return hashlib.sha256("\n".join(rows).encode("utf-8")).hexdigest()

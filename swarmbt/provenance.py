@@ -46,6 +46,7 @@ def _collect() -> dict[str, Any]:
     import pymunk
 
     from swarmbt import __version__
+    from swarmbt.model_version import MODEL_VERSION
 
     module = _numpy_dispatch()
     features: Mapping[str, bool] = getattr(module, "__cpu_features__", None) or {}
@@ -58,6 +59,7 @@ def _collect() -> dict[str, Any]:
         "cpu_features": sorted(str(name) for name, on in features.items() if on),
         "machine": platform.machine(),
         "cpu_baseline": [str(name) for name in baseline],
+        "model_version": MODEL_VERSION,
     }
 
 
@@ -67,7 +69,9 @@ def provenance() -> dict[str, Any]:
     ``swarmbt``, ``python``, ``numpy``, ``pymunk``: version strings. ``cpu_features``: the optional
     CPU features NumPy's runtime dispatch found enabled here, sorted (empty if this NumPy does not
     say). ``machine``: ``platform.machine()``. ``cpu_baseline``: the features NumPy was compiled
-    to assume. More keys may be added; none is ever removed or renamed.
+    to assume. ``model_version``: the model that computes trajectories
+    (:data:`swarmbt.model_version.MODEL_VERSION`). More keys may be added; none is ever removed
+    or renamed.
     """
     return {key: list(value) if isinstance(value, list) else value for key, value in _collect().items()}
 

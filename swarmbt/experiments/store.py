@@ -72,6 +72,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt.errors import MissingExtraError, ResultsError
+from swarmbt.model_version import MODEL_VERSION
 from swarmbt.provenance import fingerprint
 from swarmbt.results import RunResult
 
@@ -465,11 +466,14 @@ class ResultsStore:
                 + f"INSERT OR IGNORE INTO meta (key, value) VALUES ('schema_version', '{SCHEMA_VERSION}');"
                 f"INSERT OR IGNORE INTO meta (key, value) VALUES ('created', '{now()}');"
                 f"INSERT OR IGNORE INTO meta (key, value) VALUES ('created_by', 'swarmbt {__version__}');"
+                f"INSERT OR IGNORE INTO meta (key, value) VALUES ('model_version', '{MODEL_VERSION}');"
                 "COMMIT;"
             )
             self._has_provenance = True
             self._has_series = True
             return
+        if create:
+            self._same_model()
         self._missing = self._absent_columns()
         if create and self._missing:
             # A database from before these columns were recorded: opened for writing, it gains
@@ -498,6 +502,25 @@ class ResultsStore:
                 pass
             else:
                 self._has_series = True
+
+    def _same_model(self) -> None:
+        """Refuse to add runs of this model to a database another model made (writers only).
+
+        A database from before model versions were recorded cannot be checked; it gains this
+        version now, and later writers are held to it.
+        """
+        got = self.conn.execute("SELECT value FROM meta WHERE key = 'model_version'").fetchone()
+        if got is None:
+            with contextlib.suppress(sqlite3.OperationalError):
+                self.conn.execute("INSERT OR IGNORE INTO meta (key, value) VALUES ('model_version', ?)",
+                                  (str(MODEL_VERSION),))
+            return
+        if str(got[0]) != str(MODEL_VERSION):
+            raise ResultsError(
+                f"{self.path}: made by model version {got[0]}; this swarmbt computes model version "
+                f"{MODEL_VERSION}, whose worlds go differently: adding its runs would mix two models in one "
+                "table. Write to a new database (swarmbt sweep ... --db NEW.sqlite), or rerun the sweep"
+            )
 
     def _absent_columns(self) -> set[str]:
         have = {r[1] for r in self.conn.execute("PRAGMA table_info(runs)")}
