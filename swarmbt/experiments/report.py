@@ -332,6 +332,15 @@ def first_occurrences(switches: Iterable[dict[str, Any]] | None) -> list[dict[st
     return [s for s in switches or () if int(s.get("occurrence") or 0) == 0]
 
 
+def _recorded_by_scenario(rows: Iterable[RunRow]) -> dict[str, list[RunRow]]:
+    """The runs whose switches were recorded, by scenario in first-seen order."""
+    by_scenario: dict[str, list[RunRow]] = {}
+    for r in rows:
+        if r.switches is not None:
+            by_scenario.setdefault(r.scenario, []).append(r)
+    return by_scenario
+
+
 def switch_synchrony(rows: Iterable[RunRow]) -> tuple[SwitchSynchrony, ...]:
     """The synchrony of every switch that occurs in ``rows``.
 
@@ -340,12 +349,8 @@ def switch_synchrony(rows: Iterable[RunRow]) -> tuple[SwitchSynchrony, ...]:
     order, then the all-distances entry (``food_distance`` ``None``). A distance at which the switch
     never happened has an entry with ``worlds`` 0. A scenario with no recorded switch has none.
     """
-    by_scenario: dict[str, list[RunRow]] = {}
-    for r in rows:
-        if r.switches is not None:
-            by_scenario.setdefault(r.scenario, []).append(r)
     out: list[SwitchSynchrony] = []
-    for scenario, members in by_scenario.items():
+    for scenario, members in _recorded_by_scenario(rows).items():
         earliest: dict[tuple[str, str], int] = {}
         for r in members:
             for s in first_occurrences(r.switches):
@@ -389,12 +394,8 @@ class RepeatedSwitch:
 def repeated_switches(rows: Iterable[RunRow]) -> tuple[RepeatedSwitch, ...]:
     """Per algorithm (first-seen order) and switch (by the earliest step a world took it), how many
     worlds took it and how many more than once: the occurrences the synchrony tables leave out."""
-    by_scenario: dict[str, list[RunRow]] = {}
-    for r in rows:
-        if r.switches is not None:
-            by_scenario.setdefault(r.scenario, []).append(r)
     out: list[RepeatedSwitch] = []
-    for scenario, members in by_scenario.items():
+    for scenario, members in _recorded_by_scenario(rows).items():
         counts: dict[tuple[str, str], list[int]] = {}
         earliest: dict[tuple[str, str], int] = {}
         for r in members:

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 
 from swarmbt.errors import KeyPath, ScenarioError
 from swarmbt.scenario.model import FoodSpec, Scenario, WorldSpec
+from swarmbt.world.arena import point_in_polygon
 
 Pt = tuple[float, float]
 
@@ -85,7 +86,7 @@ def placement_problem(world: WorldSpec, food: FoodSpec) -> str | None:
             return f"{what} lies outside the arena (a circle of radius {world.circle_radius} m)"
     else:
         corners = world.arena.corners() if world.arena is not None else []
-        if _ring_to_edges(centre, ring, corners, closed=True) < r or not _inside(
+        if _ring_to_edges(centre, ring, corners, closed=True) < r or not _inside_polygon(
             (centre[0] + ring, centre[1]), corners
         ):
             return f"{what} lies outside the arena, or crosses its wall"
@@ -99,7 +100,7 @@ def placement_problem(world: WorldSpec, food: FoodSpec) -> str | None:
             hit = _ring_to_edges(centre, ring, list(obstacle.segment), closed=False) < reach
         else:
             corners = [(float(x), float(y)) for x, y in obstacle.polygon or []]
-            hit = _ring_to_edges(centre, ring, corners, closed=True) < r or _inside(
+            hit = _ring_to_edges(centre, ring, corners, closed=True) < r or _inside_polygon(
                 (centre[0] + ring, centre[1]), corners
             )
         if hit:
@@ -128,12 +129,6 @@ def _point_to_segment(p: Pt, a: Pt, b: Pt) -> float:
     return math.hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy)
 
 
-def _inside(p: Pt, corners: Sequence[Pt]) -> bool:
-    """Whether ``p`` lies inside the polygon ``corners`` (even-odd rule)."""
-    inside = False
-    n = len(corners)
-    for k in range(n):
-        (x1, y1), (x2, y2) = corners[k], corners[(k + 1) % n]
-        if (y1 > p[1]) != (y2 > p[1]) and p[0] < x1 + (p[1] - y1) * (x2 - x1) / (y2 - y1):
-            inside = not inside
-    return inside
+def _inside_polygon(p: Pt, corners: Sequence[Pt]) -> bool:
+    """Whether ``p`` lies inside the polygon ``corners`` (the arena's own even-odd test)."""
+    return point_in_polygon(p[0], p[1], [(float(x), float(y)) for x, y in corners])
