@@ -64,8 +64,8 @@ RunnerFactory = Callable[..., Any]  # (executor, spec, *, rows, tree_name, world
 class RunInterrupted(KeyboardInterrupt):
     """A run stopped before its end (Ctrl-C, or a ``stop`` hook); ``results`` are the finished worlds.
 
-    A world has finished when it stopped: its step cap or its stop condition (``stop.after_found``)
-    was reached. A stopped world is frozen, so its result is the one an uninterrupted run gives,
+    A world has finished when it stopped: its step cap or one of its ``stop`` rules held
+    (it was reached). A stopped world is frozen, so its result is the one an uninterrupted run gives,
     bit for bit; worlds still running are left out. ``results`` are in seed order and ``requested``
     counts every world that was asked for. It is a :class:`KeyboardInterrupt`, so code that does not
     look for it sees the Ctrl-C it always saw.
@@ -188,8 +188,6 @@ class Simulation:
         """The scenario's faults, or ``None`` without any (then no fault code runs at all)."""
         self.settling = Settling(self.signals, self.worlds, self.n) if scenario.faults else None
         """How long each gradient takes to settle after robots fail (with faults only)."""
-        self.after_found = scenario.stop.after_found
-        sw = scenario.swarm
         self.occlusion = Occlusion.of_world(scenario.world, sw.comm_range) if sw.occlusion else None
         """The obstacles and walls that block radio links (``swarm.occlusion``), or ``None``."""
         self.stop_rules = scenario.stop.rules()
