@@ -64,8 +64,8 @@ RunnerFactory = Callable[..., Any]  # (executor, spec, *, rows, tree_name, world
 class RunInterrupted(KeyboardInterrupt):
     """A run stopped before its end (Ctrl-C, or a ``stop`` hook); ``results`` are the finished worlds.
 
-    A world has finished when it stopped: its step cap or one of its ``stop`` rules held
-    (it was reached). A stopped world is frozen, so its result is the one an uninterrupted run gives,
+    A world has finished when it stopped: its step cap was reached or one of its ``stop`` rules
+    held. A stopped world is frozen, so its result is the one an uninterrupted run gives,
     bit for bit; worlds still running are left out. ``results`` are in seed order and ``requested``
     counts every world that was asked for. It is a :class:`KeyboardInterrupt`, so code that does not
     look for it sees the Ctrl-C it always saw.
