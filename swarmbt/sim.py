@@ -28,14 +28,13 @@ from swarmbt.scenario.model import Scenario
 from swarmbt.world.arena import Arena, Contacts
 from swarmbt.world.faults import Faults, FaultState
 from swarmbt.world.food import FoodSources, plain_food
-from swarmbt.world.geometry import NearPairs, near_pairs, pairwise
 from swarmbt.world.layout import pullers_of, source_positions, start_poses
 from swarmbt.world.metrics import Metrics
 from swarmbt.world.motion import governor, unicycle
-from swarmbt.world.neighbours import DENSE_UP_TO, find_neighbours
+from swarmbt.world.neighbours import find_neighbours
 from swarmbt.world.occlusion import Occlusion
 from swarmbt.world.physics import Physics
-from swarmbt.world.radio import SparseRadio, add_noise, hear, hear_pairs
+from swarmbt.world.radio import add_noise, hear
 from swarmbt.world.senses import OBSTACLE_GAP, sense
 from swarmbt.world.settling import Settling
 from swarmbt.world.signals import SignalLayer
@@ -44,12 +43,8 @@ if TYPE_CHECKING:
     from swarmbt.bt.spec import TreeSpec
     from swarmbt.scenario.loader import LoadedScenario
 
-NEIGHBOURS = ("auto", "dense", "sparse")
-"""How a :class:`Simulation` finds who is near whom (its ``neighbours`` argument): ``dense`` pairs
-every robot with every other of its world ((worlds, n, n) arrays), ``sparse`` lists only the pairs
-in range (:mod:`swarmbt.world.neighbours`), ``auto`` is dense for worlds of up to
-:data:`~swarmbt.world.neighbours.DENSE_UP_TO` robots and sparse above. Every choice gives the same
-trajectories, bit for bit; only time and memory differ."""
+LARGE_WORLD = 250
+"""Worlds of more than this many robots are large (:attr:`Simulation.sparse`)."""
 MAX_BATCH = 256  # worlds per batch; larger requests run as several batches (results are identical)
 
 Progress = Callable[[int, int], None]
@@ -105,10 +100,7 @@ class Simulation:
         executor: str = "batched",
         steps: int | None = None,
         runner_factory: RunnerFactory | None = None,
-        neighbours: str = "auto",
     ) -> None:
-        """``neighbours`` chooses the geometry's code path (:data:`NEIGHBOURS`): ``auto`` unless
-        comparing the paths, as the tests do."""
         factory: RunnerFactory
         if runner_factory is None:
             from swarmbt.bt.runner import build_runner
@@ -118,8 +110,6 @@ class Simulation:
             factory = runner_factory
         if executor not in EXECUTORS:
             raise ScenarioError(f"unknown executor '{executor}'", hint=did_you_mean(executor, EXECUTORS))
-        if neighbours not in NEIGHBOURS:
-            raise ScenarioError(f"unknown neighbours method '{neighbours}'", hint=did_you_mean(neighbours, NEIGHBOURS))
         self.scenario = scenario
         self.executor = executor
         self.cap = steps if steps is not None else scenario.steps
@@ -197,13 +187,13 @@ class Simulation:
         """Per world: the last step a robot changed role or phase (with ``stop.quiet_for`` only)."""
         # pairs this close are what proximity sensing and the motion governor look at
         self.near_range = 3.5 * scenario.swarm.body_radius + 2.0 * scenario.swarm.max_speed
-        self.sparse = neighbours == "sparse" or (neighbours == "auto" and self.n > DENSE_UP_TO)
-        """Whether this batch lists the pairs in range rather than pairing every robot with every other."""
+        self.sparse = self.n > LARGE_WORLD
+        """Whether these worlds are large, their per-step arrays big enough for the allocator setting
+        below. Every world, whatever its size, hears through the pairs in range."""
         if self.sparse:
             keep_freed_memory()  # a large world's arrays, made and freed every step, fault no pages
         self.last_ctx: TickContext | None = None
         self._full_senses: Senses | None = None
-        self._full_radio: Radio | None = None
         # (headings, their cosines, their sines) of the last step, reused while the headings stand
         self._heading_cos_sin: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]] | None = None
         self._observers: list[Observer] = []
@@ -254,36 +244,23 @@ class Simulation:
         else:
             sin_all, cos_all = pmath.sincos(self.heading)
         cos_sin = (cos_all, sin_all) if full else (cos_all[act], sin_all[act])
-        near: NearPairs
         # robots near an obstacle or a non-circular wall: found once, for the senses and the governor
         contacts: Contacts | None = self.arena.contacts(pos_a) if self.arena is not None else None
         occluded = None if self.occlusion is None else self.occlusion.at(pos_a)
-        if self.sparse:
-            links = find_neighbours(pos_a, max(sw.comm_range, self.near_range), method="grid")
-            near = links.near_pairs(self.near_range)
-            touch = self._touching(pos_a, t, act)
-            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act], contacts,
-                           None if touch is None else np.asarray(touch.any(axis=2)))
-            # 2. hear
-            radio: Radio = hear_pairs(
-                links, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act], step=t,
-                messages=self.messages, world_of=self.world_of, cos=cos_all, sin=sin_all,
-                into=None if full else (act, self.worlds), silent=silent, occluded=occluded,
-            )
-            if not full:
-                senses = self._scatter_senses(act, senses)
-        else:
-            pairs = pairwise(pos_a, head_a, self.near_range, cos_sin)
-            near = near_pairs(pairs)
-            touch = self._touching(pos_a, t, act)
-            senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act], contacts,
-                           None if touch is None else np.asarray(touch.any(axis=2)))
-            # 2. hear
-            radio = hear(pairs, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act],
-                         step=t, messages=self.messages, world_of=self.world_of[: len(act) * self.n],
-                         silent=silent, occluded=occluded)
-            if not full:
-                senses, radio = self._scatter(act, senses, radio)
+        # who is near whom: the pairs within radio range (or the near range, if wider), found once
+        links = find_neighbours(pos_a, max(sw.comm_range, self.near_range))
+        near = links.near_pairs(self.near_range)
+        touch = self._touching(pos_a, t, act)
+        senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act], contacts,
+                       None if touch is None else np.asarray(touch.any(axis=2)))
+        # 2. hear
+        radio: Radio = hear(
+            links, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act], step=t,
+            messages=self.messages, world_of=self.world_of, cos=cos_all, sin=sin_all,
+            into=None if full else (act, self.worlds), silent=silent, occluded=occluded,
+        )
+        if not full:
+            senses = self._scatter_senses(act, senses)
         working = active_rows
         if fs is not None:
             senses, radio = self._faulty(fs, senses, radio, t, cos_all, sin_all)
@@ -420,8 +397,11 @@ class Simulation:
         return senses, radio
 
     def _scatter_senses(self, act: NDArray[np.intp], senses: Senses) -> Senses:
-        """Senses of the active worlds, placed in full-batch arrays at their own rows (stale rows
-        elsewhere: see :meth:`_scatter`)."""
+        """Senses of the active worlds, placed in full-batch arrays at their own rows.
+
+        Rows of stopped worlds keep stale values; no tree ticks them and no signal is written for
+        them, so nothing reads them.
+        """
         if self._full_senses is None:
             z = np.zeros(self.rows, dtype=bool)
             self._full_senses = Senses(z.copy(), z.copy(), z.copy(), np.full(self.rows, np.nan))
@@ -430,26 +410,6 @@ class Simulation:
         for name in ("at_nest", "at_food", "obstacle_ahead", "compass"):
             getattr(fs, name)[rows] = getattr(senses, name)
         return fs
-
-    def _scatter(self, act: NDArray[np.intp], senses: Senses, radio: Radio) -> tuple[Senses, Radio]:
-        """Senses and dense radio of the active worlds, placed in full-batch arrays at their own rows.
-
-        Rows of stopped worlds keep stale values; no tree ticks them and no signal is written
-        for them, so nothing reads them.
-        """
-        fs = self._scatter_senses(act, senses)
-        if self._full_radio is None:
-            m, n = self.rows, self.n
-            f = np.zeros((m, n))
-            self._full_radio = Radio(np.zeros((m, n), dtype=bool), f.copy(), f.copy(), f.copy(), f.copy(),
-                                     self.messages, self.world_of)
-        rows = (act[:, None] * self.n + np.arange(self.n)[None, :]).reshape(-1)
-        fr = Radio(self._full_radio.heard, self._full_radio.range, self._full_radio.bearing,
-                   self._full_radio.rel_x, self._full_radio.rel_y, self.messages, self.world_of)
-        for name in ("heard", "range", "bearing", "rel_x", "rel_y"):
-            getattr(fr, name)[rows] = getattr(radio, name)
-        self._full_radio = fr
-        return fs, fr
 
     def _switch(self, ctx: TickContext, rows: NDArray[np.intp], t: int) -> None:
         if len(rows) == 0:
@@ -464,8 +424,7 @@ class Simulation:
             self.runners[int(p)].halt(ctx, moved_rows[moved_old == p])
         self.bb["phase"][moved_rows] = moved_new
         self.bb["phase_since"][moved_rows] = t
-        links = ctx.radio.links if isinstance(ctx.radio, SparseRadio) else ctx.radio.heard
-        self.metrics.observe_switch(t, moved_rows, moved_old, moved_new, links)
+        self.metrics.observe_switch(t, moved_rows, moved_old, moved_new, ctx.radio.links)
 
     @property
     def done(self) -> bool:
@@ -592,7 +551,6 @@ def run_seeds(
     every: int = 1,
     stop: StopHook | None = None,
     attach: Attach | None = None,
-    neighbours: str = "auto",
 ) -> list[RunResult]:
     """Run one world per seed, in batches of at most ``MAX_BATCH`` worlds.
 
@@ -601,7 +559,7 @@ def run_seeds(
     :class:`RunInterrupted` raised carries every world of the batches that had ended, followed
     by the stopped worlds of the batch that was running. ``attach`` is called with each batch's
     :class:`Simulation` before it steps, to add observers (:meth:`Simulation.observe`); a run
-    with observers gives the same results as one without. ``neighbours``: see :data:`NEIGHBOURS`.
+    with observers gives the same results as one without.
     """
     seeds = list(seeds)
     out: list[RunResult] = []
@@ -610,7 +568,7 @@ def run_seeds(
             if stop is not None and stop():
                 raise RunInterrupted([], len(seeds))
             chunk = seeds[start : start + MAX_BATCH]
-            sim = Simulation(scenario, trees, chunk, executor=executor, steps=steps, neighbours=neighbours)
+            sim = Simulation(scenario, trees, chunk, executor=executor, steps=steps)
             if attach is not None:
                 attach(sim)
             out.extend(sim.run(progress, every=every, stop=stop))
@@ -632,15 +590,13 @@ def run_scenario(
     every: int = 1,
     stop: StopHook | None = None,
     attach: Attach | None = None,
-    neighbours: str = "auto",
 ) -> RunReport:
     """Run ``runs`` worlds of a loaded scenario with seeds ``seed … seed + runs - 1``.
 
-    ``progress``, ``every``, ``stop``, ``attach`` and ``neighbours`` are :func:`run_seeds`'s; a stopped run
+    ``progress``, ``every``, ``stop`` and ``attach`` are :func:`run_seeds`'s; a stopped run
     raises :class:`RunInterrupted` with the worlds that had finished.
     """
     first = scenario.model.seed if seed is None else seed
     results = run_seeds(scenario.model, scenario.trees, range(first, first + runs), executor=executor,
-                        steps=steps, progress=progress, every=every, stop=stop, attach=attach,
-                        neighbours=neighbours)
+                        steps=steps, progress=progress, every=every, stop=stop, attach=attach)
     return RunReport(scenario=scenario.model.name, runs=results, executor=executor, identity=scenario.identity())

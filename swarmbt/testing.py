@@ -43,7 +43,7 @@ from swarmbt.bt.scripted import IsolatedRegistry
 from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, parse_tree
 from swarmbt.errors import KeyPath, ScenarioError, SwarmBTError, did_you_mean
 from swarmbt.scenario.model import SwarmSpec
-from swarmbt.world.geometry import pairwise
+from swarmbt.world.geometry import ahead_of, left_of
 from swarmbt.world.layout import pullers_of
 from swarmbt.world.signals import signal_keys
 
@@ -308,12 +308,15 @@ class Harness:
             self.poses[rows] = arr[k * self.n : (k + 1) * self.n] if world is None else arr
             pos = self.poses[rows, :2][None]
             heading = self.poses[rows, 2][None]
-            pairs = pairwise(pos, heading)
-            dist = pairs.dist[0]
+            x, y = pos[0, :, 0], pos[0, :, 1]
+            dx, dy = x[None, :] - x[:, None], y[None, :] - y[:, None]  # robot j less robot i
+            dist = np.sqrt(dx * dx + dy * dy)
+            sin, cos = pmath.sincos(heading[0])
+            rel_x, rel_y = ahead_of(cos[:, None], sin[:, None], dx, dy), left_of(cos[:, None], sin[:, None], dx, dy)
             self.range[rows] = dist
-            self.rel_x[rows] = pairs.rel_x[0]
-            self.rel_y[rows] = pairs.rel_y[0]
-            self.bearing[rows] = pmath.atan2(pairs.rel_y[0], pairs.rel_x[0])
+            self.rel_x[rows] = rel_x
+            self.rel_y[rows] = rel_y
+            self.bearing[rows] = pmath.atan2(rel_y, rel_x)
             self.heard[rows] = (dist <= self.hardware.comm_range) & ~np.eye(self.n, dtype=bool)
         pullers = self.bb["puller"].astype(bool)
         self.senses.compass[pullers] = self.poses[pullers, 2]
@@ -360,7 +363,7 @@ class Harness:
 
     def context(self) -> TickContext:
         """The context a node ticked now would get (messages as they stand now)."""
-        radio = Radio(
+        radio = Radio.from_matrices(
             heard=self.heard.copy(),
             range=self.range.copy(),
             bearing=self.bearing.copy(),

@@ -7,32 +7,36 @@ A node never sees the world. It sees, for the robots it is ticked for (rows ``id
   a compass;
 * ``heard(idx)`` -- what each robot heard this step, pair by pair: the senders it heard, their
   range and bearing in the receiver's own frame, the values in their messages, and the reductions
-  nodes need (:mod:`swarmbt.neighbourhood`). ``radio`` holds the same as (rows, n) matrices, one
-  column per sender of the receiver's world, for code written against them (small worlds);
+  nodes need (:mod:`swarmbt.neighbourhood`). ``radio`` holds those pairs and the messages; its
+  (rows, n) matrices, one column per sender of the receiver's world, are a deprecated view built
+  from the pairs for code written against them;
 * ``hardware`` -- the robot's own constants (radio range, top speed, body radius);
 * ``uniform`` -- random numbers that depend only on (world seed, step, stream, robot).
 
-Rows are global over the batch (``row = world * n + robot``); radio matrices have one row per robot
-and one column per robot *of the same world*, and so grow with robots squared: worlds of thousands
-of robots are read through ``heard(idx)``, whose cost grows with the pairs heard. Everything a node
+Rows are global over the batch (``row = world * n + robot``). What a robot heard is read through
+``heard(idx)``, whose cost grows with the pairs heard, never with robots squared. Everything a node
 reads is indexed by ``idx``, so a node ticked for one robot (the py_trees executor) computes exactly
 what it computes for that robot when ticked for all robots at once (the batched executor).
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import rng
-from swarmbt.errors import RegistryError
+from swarmbt.errors import RegistryError, SwarmBTError
 from swarmbt.neighbourhood import Heard, Neighbourhood
 from swarmbt.scenario.model import SwarmSpec
+
+if TYPE_CHECKING:
+    from swarmbt.world.neighbours import Neighbours
 
 IndexArray = NDArray[np.intp]
 
@@ -133,39 +137,106 @@ class Senses:
     compass: NDArray[np.float64]
 
 
-@dataclass
-class Radio:
-    """What every robot heard this step.
+DENSE_CELLS = 1 << 25
+"""Most cells (rows × n) :class:`Radio`'s deprecated matrices are built for: 256 MiB a float
+matrix. A 1,000-robot world is 10⁶ cells; a 10,000-robot one, 10⁸, is refused."""
 
-    ``heard[row, j]`` -- robot ``row`` received the message of robot ``j`` of its own world.
-    ``range``/``bearing`` -- metres and radians (anticlockwise from the receiver's heading).
-    ``rel_x``/``rel_y`` -- the sender's position in the receiver's frame (x ahead, y to the left).
+_WARNED: set[str] = set()  # the deprecated matrices that have warned in this process
+
+
+def _deprecated_matrix(name: str, doc: str) -> Any:
+    """A read-only property for the (rows, n) matrix ``name``, built from the pairs on first read
+    (:meth:`Radio.to_dense`) with a :class:`DeprecationWarning` once per attribute a process."""
+
+    def read(self: Radio) -> np.ndarray:
+        if name not in _WARNED:
+            _WARNED.add(name)
+            warnings.warn(
+                f"ctx.radio.{name} is deprecated: use ctx.heard(idx) (swarmbt.neighbourhood) for what "
+                f"robots heard; the (rows, n) matrices are removed in 0.4",
+                DeprecationWarning,
+                stacklevel=2,
+            )
+        return self.to_dense(name)
+
+    return property(read, doc=doc)
+
+
+class Radio:
+    """What every robot heard this step: the pairs of :attr:`neighbourhood` (``ctx.heard(idx)``).
+
     ``messages[key]`` -- shape (worlds, n): what each robot broadcast (the previous step's values).
+    ``world_of`` -- each row's world.
+
+    The (rows, n) matrices ``heard``, ``range``, ``bearing``, ``rel_x`` and ``rel_y`` (one row per
+    receiver, one column per sender of its world; NaN, and ``heard`` False, at every sender not
+    heard) are deprecated: each is built from the pairs the first time it is read on a radio, with
+    a :class:`DeprecationWarning`, and refused beyond :data:`DENSE_CELLS` cells. New node code
+    reads the pairs; :meth:`to_dense` builds a matrix without the warning, for debugging and tests.
     """
 
-    heard: NDArray[np.bool_]
-    range: NDArray[np.float64]
-    bearing: NDArray[np.float64]
-    rel_x: NDArray[np.float64]
-    rel_y: NDArray[np.float64]
-    messages: dict[str, np.ndarray]
-    world_of: NDArray[np.intp]
+    def __init__(self, neighbourhood: Neighbourhood, world_of: NDArray[np.intp]) -> None:
+        self.neighbourhood = neighbourhood
+        self.messages: Mapping[str, np.ndarray] = neighbourhood.messages
+        self.world_of = world_of
+        self._dense: dict[str, np.ndarray] = {}
+
+    @classmethod
+    def from_matrices(
+        cls,
+        heard: NDArray[np.bool_],
+        range: NDArray[np.float64],
+        bearing: NDArray[np.float64],
+        rel_x: NDArray[np.float64],
+        rel_y: NDArray[np.float64],
+        messages: Mapping[str, np.ndarray],
+        world_of: NDArray[np.intp],
+    ) -> Radio:
+        """A radio made by hand from (rows, n) matrices (the node test harness's), its links those
+        ``heard`` marks, each carrying the range, bearing and offsets given there
+        (:meth:`Neighbourhood.from_matrices`)."""
+        return cls(Neighbourhood.from_matrices(heard, range, rel_x, rel_y, bearing, messages), world_of)
+
+    @property
+    def links(self) -> Neighbours:
+        """The pairs that heard each other (:class:`~swarmbt.world.neighbours.Neighbours`)."""
+        return self.neighbourhood.links
+
+    def to_dense(self, name: str) -> np.ndarray:
+        """The (rows, n) matrix of ``heard``, ``range``, ``bearing``, ``rel_x`` or ``rel_y`` built
+        from the pairs (kept for this radio): NaN, and ``heard`` False, where no link is."""
+        if name not in ("heard", "range", "bearing", "rel_x", "rel_y"):
+            raise ValueError(f"unknown radio matrix {name!r} (heard, range, bearing, rel_x, rel_y)")
+        kept = self._dense.get(name)
+        if kept is not None:
+            return kept
+        links = self.links
+        cells = links.rows * links.n
+        if cells > DENSE_CELLS:
+            raise SwarmBTError(
+                f"ctx.radio.{name} is a (rows, n) matrix, {links.rows:,} × {links.n:,} here, too large to "
+                f"build; read what robots heard through ctx.heard(idx) (swarmbt.neighbourhood) instead"
+            )
+        if name == "heard":
+            out: np.ndarray = links.to_dense()
+        else:
+            flat = np.full(cells, np.nan)
+            flat[links.receivers * links.n + links.sender_ids] = getattr(self.neighbourhood.of(), name)
+            out = flat.reshape(links.rows, links.n)
+        self._dense[name] = out
+        return out
+
+    heard = _deprecated_matrix("heard", "(rows, n) bool: robot ``row`` heard robot ``j`` of its world (deprecated).")
+    range = _deprecated_matrix("range", "(rows, n) metres to each sender heard, NaN elsewhere (deprecated).")
+    bearing = _deprecated_matrix("bearing", "(rows, n) radians anticlockwise from the receiver's heading (deprecated).")
+    rel_x = _deprecated_matrix("rel_x", "(rows, n) each sender ahead of its receiver, its own frame (deprecated).")
+    rel_y = _deprecated_matrix("rel_y", "(rows, n) each sender to the left of its receiver (deprecated).")
 
     def values(self, key: str, idx: IndexArray) -> np.ndarray:
-        """(len(idx), n): the ``key`` value each robot of ``idx`` heard from each sender, 0 if unheard."""
+        """(len(idx), n): the ``key`` value each robot of ``idx`` heard from each sender, 0 if unheard
+        (deprecated with the matrices: ``ctx.heard(idx).values(key)`` gives it per pair)."""
         sent = np.take(self.messages[key], self.world_of[idx], axis=0)  # whole rows: quicker than [ ]
         return np.where(np.take(self.heard, idx, axis=0), sent, np.zeros((), dtype=sent.dtype))
-
-    @cached_property
-    def neighbourhood(self) -> Neighbourhood:
-        """The same links as a list of pairs, for :meth:`TickContext.heard`; built on first read,
-        once a step, and shared by every node ticked in it."""
-        return self._neighbourhood()
-
-    def _neighbourhood(self) -> Neighbourhood:
-        """Build :attr:`neighbourhood`; from the matrices here, from the geometry in the
-        simulation's own radios (:mod:`swarmbt.world.radio`)."""
-        return Neighbourhood.from_matrices(self.heard, self.range, self.rel_x, self.rel_y, self.bearing, self.messages)
 
 
 @dataclass
@@ -211,8 +282,7 @@ class TickContext:
     def heard(self, idx: IndexArray) -> Heard:
         """What robots ``idx`` heard this step, one entry per (receiver, sender) pair, with the
         reductions a node needs (:class:`swarmbt.neighbourhood.Heard`). The cost grows with the
-        pairs heard, never with robots squared; the values are those of ``radio``'s matrices, bit
-        for bit."""
+        pairs heard, never with robots squared."""
         return self.radio.neighbourhood.of(idx)
 
     def role_code(self, role: str) -> int:

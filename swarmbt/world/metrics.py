@@ -107,11 +107,10 @@ class Metrics:
         rows: NDArray[np.intp],
         old_phase: NDArray[np.int16],
         new_phase: NDArray[np.int16],
-        heard: NDArray[np.bool_] | Neighbours,
+        heard: Neighbours,
     ) -> None:
         """Record robots ``rows`` leaving phases ``old_phase`` for ``new_phase`` at ``step``;
-        ``heard`` is who heard whom this step, for the network's parts: the dense radio's
-        (worlds × n, n) matrix or the sparse one's links."""
+        ``heard`` is who heard whom this step (the radio's links), for the network's parts."""
         worlds, robots = np.divmod(rows, self.n)
         for w, r, o, p in zip(worlds.tolist(), robots.tolist(), old_phase.tolist(), new_phase.tolist(), strict=True):
             if self.first[w, p] < 0:
@@ -126,7 +125,7 @@ class Metrics:
             self.changes[w, r] += 1
             self._occurrence(w, r, o, p, step, heard)
 
-    def _occurrence(self, w: int, r: int, o: int, p: int, step: int, heard: NDArray[np.bool_] | Neighbours) -> None:
+    def _occurrence(self, w: int, r: int, o: int, p: int, step: int, heard: Neighbours) -> None:
         """Robot ``r`` of world ``w`` switched ``o`` → ``p``: join the pair's open occurrence or
         open a new one, and close the reverse pair's."""
         open_ = self._open[w]
@@ -180,11 +179,8 @@ class Metrics:
         return out
 
 
-def _world_links(heard: NDArray[np.bool_] | Neighbours, w: int, n: int) -> NDArray[np.bool_] | Any:
-    """World ``w``'s part of ``heard``: its n × n block of the matrix, or its links as an n × n
-    SciPy sparse matrix (the same graph)."""
-    if not isinstance(heard, Neighbours):
-        return heard[w * n : (w + 1) * n]
+def _world_links(heard: Neighbours, w: int, n: int) -> Any:
+    """World ``w``'s links in ``heard``, as an n × n SciPy sparse matrix."""
     from scipy.sparse import csr_matrix
 
     lo, hi = heard.indptr[w * n], heard.indptr[(w + 1) * n]

@@ -77,8 +77,8 @@ def governor(
     """Cap forward speeds (worlds, n) so no robot drives into a body ahead, the wall or an obstacle.
 
     ``cos_sin`` holds the cosines and sines of the headings the robots will drive along. Needs
-    ``near`` to hold every pair closer than 3 body radii + 2 × max_speed (from the dense or the
-    sparse geometry: the same pairs and bits either way). ``arena_radius``: the circular wall's, or
+    ``near`` to hold every pair closer than 3 body radii + 2 × max_speed (:meth:`Neighbours.near_pairs
+    <swarmbt.world.neighbours.Neighbours.near_pairs>`). ``arena_radius``: the circular wall's, or
     ``None`` when the wall is among the ``contacts`` (every robot whose centre lies within a body
     radius + max_speed of an obstacle's or a non-circular wall's surface, at the positions ``pos``).
     """

@@ -1,40 +1,35 @@
-"""Who is within range of whom, as a list of pairs: memory and time that grow with the pairs in range.
+"""Who is within range of whom, as a list of pairs: the one representation of a world's neighbours.
 
-The dense geometry (:mod:`swarmbt.world.geometry`) holds every robot pair of each world, (worlds, n, n)
-arrays: right for the paper's 20 robots, and the wall at 1,000 to 10,000, where a robot hears a few
-dozen others of thousands. :class:`Neighbours` holds only the ordered pairs (receiver, sender) within
-a radius, for every world of a batch, laid out as compressed sparse rows:
+:class:`Neighbours` holds the ordered pairs (receiver, sender) within a radius, for every world of a
+batch, laid out as compressed sparse rows; memory and time grow with the pairs in range, never with
+robots squared:
 
 * receivers are global rows (``row = world * n + i``), as everywhere in the batch;
 * ``indptr[row] : indptr[row + 1]`` are the pairs of receiver ``row``, its senders ascending;
 * each pair carries the offset ``dx``, ``dy`` (sender minus receiver, world frame) and the distance.
 
-**The same pairs and the same bits as the dense arrays.** A pair's offset is the same subtraction as
-``Pairwise.dx``/``dy`` (``x[j] - x[i]``), its distance the square root of ``dx * dx + dy * dy``
-computed in that order, and a pair is kept exactly when ``geometry.within`` would keep it (squared
-distance at most :func:`geometry._sqrt_at_most` of the radius, which is the comparison
-``distance <= radius`` without square roots). So a node computes the same value for a robot from
-either structure, and trajectories do not depend on which one the world used. The tests check this
-pair for pair and bit for bit.
+**One arithmetic for every pair.** A pair's offset is the subtraction ``x[j] - x[i]``, its distance
+the square root of ``dx * dx + dy * dy`` computed in that order, and a pair is kept exactly when its
+squared distance is at most :func:`geometry._sqrt_at_most` of the radius, which is the comparison
+``distance <= radius`` without square roots. Whatever finds the candidates, that exact test decides
+which of them are pairs: an index's own distance test (the cell bounds, a tree's) may differ from it
+in the last bit, so it only proposes, and it proposes with a margin. So every method gives the same
+pairs with the same bits, and trajectories do not depend on which one a world used; the tests hold
+them to a plain all-pairs reference.
 
-**How the pairs are found** (measured, ``benchmarks/neighbours_bench.py``; the figures and the
-choice are in ``docs/decisions.md``, "Big worlds"):
+**How the pairs are found** (``benchmarks/neighbours_bench.py``; ``docs/decisions.md``, "Big worlds"):
 
 * ``"grid"`` -- a NumPy cell grid: cells a little larger than the radius, robots sorted by (world,
   cell), each robot compared with the robots of its own cell after it and of the four cells ahead of
-  it (right; and up-left, up, up-right), so each unordered pair is looked at once. From 500 robots
-  up it measured 1.2 to 2 times quicker than ``scipy.spatial.cKDTree.query_pairs`` fed through the
-  same exact test (level with it in a 10,000-robot crowd), and it needs no per-world tree: the world
-  is part of the cell key. The tree is quicker only for small worlds, where the dense path beats
-  both.
-* ``"dense"`` -- :func:`geometry.pairwise`, and the pairs read out of its arrays: quicker for small
-  worlds (up to a few hundred robots, more in a crowd where everyone hears everyone), where one
-  pass over n × n pairs costs less than sorting and searching.
-* ``"auto"`` picks between them by the size of a world (``DENSE_UP_TO``).
-
-Whatever finds the candidates, the exact test above decides which of them are pairs: an index's own
-distance test (the cell bounds here, a tree's there) may differ from it in the last bit, so it only
-proposes, and it proposes with a margin.
+  it (right; and up-left, up, up-right), so each unordered pair is looked at once. The world is part
+  of the cell key, so a batch of many worlds is one sort. From 500 robots up it measured 1.2 to 2
+  times quicker than the k-d tree, and quicker for batches of many small worlds.
+* ``"kdtree"`` -- ``scipy.spatial.cKDTree.query_pairs`` over every robot of the batch (each world
+  lifted to its own height in a third coordinate, so worlds never meet): quicker than the grid for
+  a batch of a few hundred robots or fewer, whose cost is the fixed cost of the grid's NumPy calls
+  (measured side by side: 0.11 against 0.17 ms for one world of 20 robots, 0.20 against 0.25 ms
+  for one of 100; but 1.2 against 0.83 ms for 100 worlds of 20).
+* ``"auto"`` picks the k-d tree for batches of up to :data:`KDTREE_UP_TO` robots, the grid above.
 """
 
 from __future__ import annotations
@@ -45,18 +40,19 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt.world.geometry import NearPairs, _sqrt_at_most, ahead_of, left_of, pairwise, within
+from swarmbt.world.geometry import NearPairs, _sqrt_at_most, ahead_of, left_of
 
 IntArray = NDArray[np.intp]
 F64 = NDArray[np.float64]
-Method = Literal["auto", "dense", "grid"]
+Method = Literal["auto", "grid", "kdtree"]
+
+KDTREE_UP_TO = 250
+"""``"auto"`` finds the pairs of a batch of up to this many robots (worlds × robots) with the k-d
+tree, of a larger batch with the grid (module docstring). Either gives the same pairs and bits."""
 
 DENSE_UP_TO = 250
-"""``"auto"`` uses the dense path for worlds of up to this many robots, the grid above. Measured
-(``docs/decisions.md``, "Big worlds"): the dense path is the quicker up to 200 to 300 robots
-spread out as a swarm is once it has left the nest, and up to about 1,000 in the start cluster,
-where everyone hears hundreds; the size of a world, not the step's layout, decides, so that a run
-does not switch back and forth (either way gives the same pairs and bits)."""
+"""No longer read by the world (every world hears through the pairs); kept only while
+``behaviors/_relative.py`` still imports it, and removed with that import."""
 
 _CELL_MARGIN = 1.0 + 2.0**-20  # cells this much wider than the radius: rounding cannot lose a pair
 _MAX_CELLS = 2**20  # cells per axis at most (bounds the keys; wider cells only add candidates)
@@ -68,7 +64,7 @@ class Neighbours:
     """The ordered pairs (receiver, sender) of robots of the same world within ``radius``.
 
     All pair arrays have one entry per pair, receivers ascending and, within a receiver, senders
-    ascending (the order of the dense arrays' ``nonzero``). A robot is never its own neighbour.
+    ascending (the C order of an (rows, n) mask's ``nonzero``). A robot is never its own neighbour.
     Build one with :func:`find_neighbours`; narrow it with :meth:`within` or :meth:`where`.
     """
 
@@ -83,11 +79,11 @@ class Neighbours:
     senders: IntArray
     """(pairs,) global row of each pair's sender (same world as its receiver)."""
     dx: F64
-    """(pairs,) sender's x minus receiver's x, world frame: ``Pairwise.dx[w, i, j]``, bit for bit."""
+    """(pairs,) sender's x minus receiver's x, world frame: ``x[j] - x[i]``."""
     dy: F64
-    """(pairs,) sender's y minus receiver's y: ``Pairwise.dy[w, i, j]``."""
+    """(pairs,) sender's y minus receiver's y."""
     dist: F64
-    """(pairs,) distance, ``sqrt(dx * dx + dy * dy)``: ``Pairwise.dist[w, i, j]``."""
+    """(pairs,) distance, ``sqrt(dx * dx + dy * dy)``."""
 
     @property
     def rows(self) -> int:
@@ -100,12 +96,12 @@ class Neighbours:
 
     @property
     def sender_ids(self) -> IntArray:
-        """(pairs,) each sender's index within its world (the dense arrays' column ``j``)."""
+        """(pairs,) each sender's index within its world (``j`` of robot ``j`` of world ``w``)."""
         return self._within_world(self.senders)
 
     @property
     def receiver_ids(self) -> IntArray:
-        """(pairs,) each receiver's index within its world (the dense arrays' row ``i``)."""
+        """(pairs,) each receiver's index within its world."""
         return self._within_world(self.receivers)
 
     def _within_world(self, rows: IntArray) -> IntArray:
@@ -149,17 +145,16 @@ class Neighbours:
         """The pairs at most ``radius`` apart (closer than it with ``strict``), ``radius`` no more
         than this structure's own.
 
-        ``strict=False`` is the radio's comparison (``geometry.within``), ``strict=True`` the near
-        pairs' (``Pairwise.near``: closer than ``near_range``), both on the same distances, so the
-        result is the dense arrays' answer for that radius.
+        ``strict=False`` is the radio's comparison (``distance <= comm_range``), ``strict=True`` the
+        near pairs' (closer than ``near_range``), both on the same distances.
         """
         if not radius <= self.radius:
             raise ValueError(f"radius {radius} is beyond this structure's {self.radius}")
         return replace(self.where(self.dist < radius if strict else self.dist <= radius), radius=float(radius))
 
     def near(self) -> tuple[IntArray, IntArray, IntArray]:
-        """``(world, i, j)`` of every pair, in the order of ``Pairwise.near`` (worlds, then
-        receivers, then senders ascending), for code written against the dense near pairs."""
+        """``(world, i, j)`` of every pair, in pair order (worlds, then receivers, then senders
+        ascending)."""
         if self.n == 0:
             return self.receivers.copy(), self.receivers.copy(), self.senders.copy()
         world, i = np.divmod(self.receivers, self.n)
@@ -167,8 +162,7 @@ class Neighbours:
 
     def near_pairs(self, near_range: float) -> NearPairs:
         """The pairs closer than ``near_range`` (no more than this structure's radius) with their
-        distances and offsets: :func:`geometry.near_pairs` of the dense arrays, pair for pair and
-        bit for bit, for the proximity sensor and the motion governor."""
+        distances and offsets, for the proximity sensor and the motion governor."""
         close = self.within(near_range, strict=True)
         w, i, j = close.near()
         return NearPairs(float(near_range), w, i, j, close.dist, close.dx, close.dy)
@@ -198,16 +192,16 @@ class Neighbours:
         """Each sender's position in its receiver's frame, ``(rel_x, rel_y)`` per pair.
 
         ``cos``/``sin`` are the cosines and sines of every robot's heading, one per row (any shape
-        of ``rows`` values). The same products and sums as ``Pairwise.rel_x``/``rel_y``:
-        ``c * dx + s * dy`` and ``c * dy - s * dx``, ``c``, ``s`` the receiver's.
+        of ``rows`` values): ``c * dx + s * dy`` and ``c * dy - s * dx`` (:func:`geometry.ahead_of`,
+        :func:`geometry.left_of`), ``c``, ``s`` the receiver's.
         """
         c = np.ravel(cos).take(self.receivers)
         s = np.ravel(sin).take(self.receivers)
         return ahead_of(c, s, self.dx, self.dy), left_of(c, s, self.dx, self.dy)
 
-    def dense(self) -> NDArray[np.bool_]:
-        """(rows, n): ``True`` where receiver ``row`` and sender ``j`` are a pair -- the layout of
-        ``Radio.heard``, for code (and tests) still written against it."""
+    def to_dense(self) -> NDArray[np.bool_]:
+        """(rows, n): ``True`` where receiver ``row`` and sender ``j`` are a pair, one column per
+        robot of the receiver's world. Robots squared: for debugging and tests, never a step."""
         out = np.zeros((self.rows, self.n), dtype=np.bool_)
         out.reshape(-1)[self.receivers * self.n + self.sender_ids] = True
         return out
@@ -218,8 +212,7 @@ def find_neighbours(pos: F64, radius: float, *, method: Method = "auto") -> Neig
 
     ``pos`` is (worlds, n, 2). ``method`` chooses how candidates are found (module docstring); every
     method returns the same pairs with the same bits. Robots at a non-finite position have no
-    neighbours (as in the dense arrays, whose comparisons with NaN are false), unless ``radius`` is
-    infinite, which only the dense path serves.
+    neighbours (every comparison with NaN is false). ``radius`` must be finite.
     """
     pos = np.asarray(pos, dtype=np.float64)
     if pos.ndim != 3 or pos.shape[2] != 2:
@@ -227,37 +220,40 @@ def find_neighbours(pos: F64, radius: float, *, method: Method = "auto") -> Neig
     radius = float(radius)
     if not radius >= 0:
         raise ValueError(f"radius must be at least 0, got {radius}")
-    n = pos.shape[1]
-    if method == "auto":
-        method = "dense" if n <= DENSE_UP_TO or not np.isfinite(radius) else "grid"
-    if method == "dense":
-        return _dense(pos, radius)
-    if method == "grid":
-        if not np.isfinite(radius):
-            raise ValueError("the grid needs a finite radius (use method='dense')")
-        return _grid(pos, radius)
-    raise ValueError(f"unknown method {method!r} (auto, dense, grid)")
-
-
-# -- dense: read the pairs out of geometry's (worlds, n, n) arrays ---------------------------------------
-
-
-def _dense(pos: F64, radius: float) -> Neighbours:
-    """The pairs from :func:`geometry.pairwise`, through the radio's own ``within`` test."""
+    if not np.isfinite(radius):
+        raise ValueError(f"radius must be finite, got {radius}")
     worlds, n, _ = pos.shape
-    zeros = np.zeros((worlds, n))
-    with np.errstate(invalid="ignore"):  # inf - inf at non-finite positions: NaN, never within
-        pairs = pairwise(pos, zeros, cos_sin=(zeros + 1.0, zeros))  # headings unused: no sines
-        close = within(pairs, radius)
-    close.reshape(worlds, n * n)[:, :: n + 1] = False  # nobody is its own neighbour
-    flat = np.flatnonzero(close)  # C order: receivers ascending, then senders
-    if n == 0:
-        return _assemble(worlds, n, radius, flat, flat, flat.astype(np.float64), flat.astype(np.float64))
-    receivers, j = np.divmod(flat, n)
-    senders = receivers - receivers % n + j
+    if method == "auto":
+        method = "kdtree" if worlds * n <= KDTREE_UP_TO else "grid"
+    if method == "grid":
+        return _grid(pos, radius)
+    if method == "kdtree":
+        return _kdtree(pos, radius)
+    raise ValueError(f"unknown method {method!r} (auto, grid, kdtree)")
+
+
+# -- kdtree: scipy's k-d tree over every robot of the batch ---------------------------------------------
+
+
+def _kdtree(pos: F64, radius: float) -> Neighbours:
+    """Candidates from one ``cKDTree`` of the batch's robots at finite positions, decided by the exact
+    test (:func:`from_candidates`). Worlds are lifted apart in a third coordinate by more than the
+    probe radius, so a tree's candidate never pairs two worlds."""
+    from scipy.spatial import cKDTree
+
+    worlds, n, _ = pos.shape
     x = np.ascontiguousarray(pos[:, :, 0]).reshape(-1)
     y = np.ascontiguousarray(pos[:, :, 1]).reshape(-1)
-    return _assemble(worlds, n, radius, receivers, senders, x, y)
+    ok = np.isfinite(x) & np.isfinite(y)
+    live = np.arange(worlds * n) if ok.all() else np.flatnonzero(ok)
+    if len(live) < 2:
+        return _ordered(worlds, n, radius, x, y, _NONE, _NONE)
+    probe = radius * _CELL_MARGIN  # the tree's own test may differ from the exact one in the last bit
+    columns = [x.take(live), y.take(live)]
+    if worlds > 1:
+        columns.append((live // n).astype(np.float64) * (4.0 * probe + 1.0))
+    found = cKDTree(np.stack(columns, axis=1)).query_pairs(probe, output_type="ndarray")
+    return from_candidates(worlds, n, radius, x, y, live.take(found[:, 0]), live.take(found[:, 1]))
 
 
 # -- grid: a cell grid over every world of the batch at once ----------------------------------------------
@@ -338,7 +334,7 @@ def _runs(
 
 
 def _exact(x: F64, y: F64, a: IntArray, b: IntArray, limit: float) -> IntArray:
-    """Indices of the candidates ``(a[k], b[k])`` within range by the dense test: ``dx * dx + dy *
+    """Indices of the candidates ``(a[k], b[k])`` within range by the exact test: ``dx * dx + dy *
     dy <= limit``, ``dx = x[b] - x[a]``, ``limit = _sqrt_at_most(radius)``."""
     d2 = x.take(b)
     d2 -= x.take(a)
@@ -350,27 +346,12 @@ def _exact(x: F64, y: F64, a: IntArray, b: IntArray, limit: float) -> IntArray:
     return np.flatnonzero(d2 <= limit)
 
 
-def from_mask(heard: NDArray[np.bool_], x: F64, y: F64, worlds: int, n: int) -> Neighbours:
-    """The structure of the links in ``heard`` (rows, n) -- a dense radio's matrix -- with the
-    offsets and distances of the positions ``x``, ``y`` (one per row), computed as the dense arrays
-    compute them. A row's own column is never a link. The radius is unknown: ``inf``."""
-    flat = np.flatnonzero(heard)
-    receivers, j = np.divmod(flat, n) if n else (flat, flat)
-    if n:
-        own = j == receivers % n
-        if own.any():
-            keep = ~own
-            receivers, j = receivers[keep], j[keep]
-    senders = receivers - receivers % n + j if n else receivers
-    return _assemble(worlds, n, np.inf, receivers, senders, np.ravel(x), np.ravel(y))
-
-
 def from_candidates(worlds: int, n: int, radius: float, x: F64, y: F64, a: IntArray, b: IntArray) -> Neighbours:
     """The structure from candidate unordered pairs ``(a, b)`` of global rows of the same world
     (each pair at most once, ``a != b``), keeping those the exact test accepts.
 
     ``x``, ``y`` are every row's position. For any spatial index that proposes pairs (the benchmark
-    feeds a k-d tree's through here): the index only proposes, and the dense test decides.
+    feeds a k-d tree's through here): the index only proposes, and the exact test decides.
     """
     limit = _sqrt_at_most(radius)
     found_a, found_b = [_NONE], [_NONE]
@@ -402,7 +383,7 @@ def _ordered(worlds: int, n: int, radius: float, x: F64, y: F64, a: IntArray, b:
 
 
 def _assemble(worlds: int, n: int, radius: float, receivers: IntArray, senders: IntArray, x: F64, y: F64) -> Neighbours:
-    """The structure for pairs already in order, their values computed as the dense arrays'."""
+    """The structure for pairs already in order, their offsets and distances computed from ``x``, ``y``."""
     dx = x.take(senders)
     dx -= x.take(receivers)  # x[j] - x[i]
     dy = y.take(senders)
@@ -416,4 +397,4 @@ def _assemble(worlds: int, n: int, radius: float, receivers: IntArray, senders: 
     return Neighbours(worlds, n, radius, indptr, receivers, senders, dx, dy, dist)
 
 
-__all__ = ["DENSE_UP_TO", "Neighbours", "find_neighbours", "from_candidates", "from_mask"]
+__all__ = ["KDTREE_UP_TO", "Neighbours", "find_neighbours", "from_candidates"]

@@ -53,7 +53,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt.scenario.model import ArenaSpec, WorldSpec
-from swarmbt.world.neighbours import Neighbours, from_mask
+from swarmbt.world.neighbours import Neighbours
 
 F64 = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -446,20 +446,8 @@ class Occluded:
     n: int
 
     def blocked(self, links: Neighbours) -> Bools:
-        """Which of ``links`` (over these positions' rows) are blocked: the sparse radio's test."""
+        """Which of ``links`` (over these positions' rows) are blocked: the radio's test."""
         return self.occlusion.blocked(links, self.x, self.y)
-
-    def clear(self, heard: Bools) -> None:
-        """Clear, in place, the blocked links of a dense radio's (worlds, n, n) or (rows, n) matrix.
-
-        The links are read out of the matrix (:func:`~swarmbt.world.neighbours.from_mask`) and
-        tested by :meth:`blocked`: the dense path derives from the pair lists' test.
-        """
-        flat = heard.reshape(self.worlds * self.n, self.n)
-        links = from_mask(flat, self.x, self.y, self.worlds, self.n)
-        hit = self.blocked(links)
-        if hit.any():
-            flat.reshape(-1)[links.receivers[hit] * self.n + links.sender_ids[hit]] = False
 
 
 __all__ = ["Occluded", "Occluders", "Occlusion", "blocked_plain", "occluders_of", "wall_edges"]

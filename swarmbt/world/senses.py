@@ -37,12 +37,12 @@ def sense(
     """Senses for every row (worlds × n flattened).
 
     ``cos_sin`` are the cosines and sines of ``heading`` (the simulation computes them once a step);
-    ``near`` the pairs closer than at least the obstacle sensor's reach, from the dense or the
-    sparse geometry alike; ``contacts`` the robots near an obstacle or a non-circular wall
-    (:meth:`swarmbt.world.arena.Arena.contacts`), ``None`` in a world without any. ``at_food``
-    (worlds, n), when given, is who touches a food source that is there
-    (:meth:`swarmbt.world.food.FoodSources.touching`, for several sources, or sources that appear late
-    or run out); without it a robot is at the food when it touches the one endless source at ``food``.
+    ``near`` the pairs closer than at least the obstacle sensor's reach
+    (:meth:`swarmbt.world.neighbours.Neighbours.near_pairs`); ``contacts`` the robots near an
+    obstacle or a non-circular wall (:meth:`swarmbt.world.arena.Arena.contacts`), ``None`` in a
+    world without any. ``at_food`` (worlds, n), when given, is who touches a food source that is
+    there (:meth:`swarmbt.world.food.FoodSources.touching`, for several sources, or sources that
+    appear late or run out); without it a robot is at the food when it touches the one endless source at ``food``.
     """
     r = scenario.swarm.body_radius
     world = scenario.world

@@ -39,16 +39,14 @@ that come back after ``MAX_AGE`` steps. docs/trees.md states the property and it
 Sources (``source:``) are predicates on the robot's own senses and blackboard and on what it heard:
 ``at_nest``, ``at_food``, ``carrying``, ``puller``, ``is_<role>`` and ``hears_<role>``.
 
-What a robot heard comes as the dense radio's (rows, n) matrices in small worlds and as the list of
-links (:class:`~swarmbt.world.radio.SparseRadio`) in large ones; the two paths of :meth:`SignalLayer.update`
-compute the same integers (a minimum and an "any" are exact whichever way they are taken).
+What a robot heard comes as the radio's list of links (``radio.neighbourhood``), whatever the size
+of its world; every update is a reduction over a robot's own links, in time proportional to them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -57,7 +55,6 @@ from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses
 from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.neighbourhood import Heard
 from swarmbt.scenario.model import Scenario
-from swarmbt.world.radio import SparseRadio
 
 BASE_PREDICATES = ("at_nest", "at_food", "carrying", "puller")
 
@@ -186,50 +183,11 @@ class SignalLayer:
         code = self.roles.index(role)
         if kind == "is":
             return bb["role"] == code
-        if isinstance(radio, SparseRadio):
-            return radio.neighbourhood.of().count_role(code) > 0
-        worlds, n = radio.messages["role"].shape
-        sent = radio.messages["role"] == code
-        return (radio.heard.reshape(worlds, n, n) & sent[:, None, :]).any(axis=2).reshape(-1)
+        return radio.neighbourhood.of().count_role(code) > 0
 
     def update(self, bb: Blackboard, senses: Senses, radio: Radio, active: NDArray[np.bool_]) -> None:
-        """Recompute every signal of the active rows from what they heard this step."""
-        if isinstance(radio, SparseRadio):
-            self._update_pairs(bb, senses, radio, active)
-            return
-        worlds, n = radio.messages["role"].shape
-        heard3 = radio.heard.reshape(worlds, n, n)
-        # heard_by[w, j, i]: robot i heard robot j. With the senders on the middle axis, the
-        # reductions over senders below run across contiguous rows of receivers, which NumPy
-        # vectorises; one transposing copy, shared by every signal, is cheaper than reducing
-        # each along the short last axis
-        heard_by = np.ascontiguousarray(np.asarray(heard3, dtype=np.bool_).transpose(0, 2, 1))
-        heard01 = heard_by.view(np.uint8)
-        for g in self.gradients:
-            # Any heard value of max_hops or more gives max_hops + 1 or more, which falls to 0, just
-            # as hearing nothing does; so values are clipped to ``cap`` = max_hops, which also
-            # stands for "nothing heard". The least heard value is then cap minus the largest
-            # heard (cap - value): a multiply by the 0/1 heard matrix and a maximum, in the
-            # smallest integer type that holds max_hops. This is the one (worlds, n, n) pass per
-            # gradient, several times cheaper than a masked ``where`` and a minimum in int32.
-            cap = g.max_hops
-            small = np.uint8 if cap <= np.iinfo(np.uint8).max else np.int16
-            sent = radio.messages[g.name]
-            below: NDArray[Any] = np.where((sent > 0) & (sent < cap), cap - sent, 0).astype(small)[:, :, None]
-            least = cap - (heard01 * below).max(axis=1).reshape(-1).astype(np.int32)
-            value = np.where(least < cap, least + 1, 0).astype(np.int32)
-            self._store(bb, g, value, senses, radio, active)
-        for f in self.floods:
-            if f.versioned:  # one computation, on the pairs (the dense radio's as a list)
-                self._update_version(bb, f, radio.neighbourhood.of(), active)
-                continue
-            got = (heard_by & radio.messages[f.name][:, :, None]).any(axis=1).reshape(-1)
-            col = bb[f.name]
-            np.copyto(col, col | got, where=active)
-
-    def _update_pairs(self, bb: Blackboard, senses: Senses, radio: SparseRadio, active: NDArray[np.bool_]) -> None:
-        """:meth:`update` over the links heard: the least relayed value below ``max_hops`` per
-        robot, and whether it heard a flood, in time proportional to the links."""
+        """Recompute every signal of the active rows from what they heard this step, over the links
+        heard: the least relayed value below ``max_hops`` per robot, and whether it heard a flood."""
         heard = radio.neighbourhood.of()
         for g in self.gradients:
             cap = g.max_hops
