@@ -1,14 +1,14 @@
-"""Time the ways of finding the pairs within range: dense arrays, a NumPy cell grid, a k-d tree.
+"""Time the ways of finding the pairs within range: a NumPy cell grid and a k-d tree.
 
     python benchmarks/neighbours_bench.py          # a table on stdout
     python benchmarks/neighbours_bench.py --json
 
 Each figure is the whole build of :class:`swarmbt.world.neighbours.Neighbours` -- candidates, the
 exact distance test, both directions of every pair sorted into rows, offsets and distances -- so
-the three columns are the same result reached three ways (the script checks that they are). The
-k-d tree is ``scipy.spatial.cKDTree(points).query_pairs(r, output_type="ndarray")``, its pairs then
-decided by the same exact test (``from_candidates``); a batch of worlds goes into one tree, each
-world lifted to its own height in a third coordinate so that worlds never meet.
+the columns are the same result reached two ways (the script checks that they are). The k-d tree
+is ``find_neighbours(method="kdtree")``: ``scipy.spatial.cKDTree(points).query_pairs``, its pairs
+then decided by the same exact test; a batch of worlds goes into one tree, each world lifted to its
+own height in a third coordinate so that worlds never meet.
 
 Layouts, radius 1 m (the paper's radio range):
 
@@ -20,11 +20,11 @@ Layouts, radius 1 m (the paper's radio range):
 
 A second table times the reductions a node makes once it has what it heard: counting senders of a
 role, ``follow_gradient``'s choice of target (least non-zero value, nearest, its bearing), the
-nearest sender, the spring sum -- as plain NumPy expressions on the dense (rows, n) radio (what the
-built-in nodes computed before they read the pairs, without their fast paths), and through
+nearest sender, the spring sum -- as plain NumPy expressions on (rows, n) matrices (the radio's
+``to_dense`` view; what the built-in nodes computed before they read the pairs), and through
 :mod:`swarmbt.neighbourhood` over the pairs, for every row of the batch.
 
-Figures are the best of several repeats, in milliseconds of CPU time; ``—`` where the dense arrays
+Figures are the best of several repeats, in milliseconds of CPU time; ``—`` where the matrices
 would not fit in memory (three (n, n) float64 arrays are 2.4 GB at 10,000 robots). Never run by the
 tests.
 """
@@ -38,17 +38,15 @@ import time
 from collections.abc import Callable
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from swarmbt import pmath, rng
+from swarmbt.bt.context import Radio
 from swarmbt.neighbourhood import Neighbourhood
-from swarmbt.world.geometry import pairwise
 from swarmbt.world.layout import hex_cluster
-from swarmbt.world.neighbours import Neighbours, find_neighbours, from_candidates
-from swarmbt.world.radio import hear
+from swarmbt.world.neighbours import Neighbours, find_neighbours
 
 RADIUS = 1.0
-DENSE_MAX = 2000  # robots per world beyond which the dense arrays are not tried
+DENSE_MAX = 2000  # robots per world beyond which the (rows, n) matrices are not tried
 
 
 def spread(worlds: int, n: int, hears: float, seed: int = 0) -> np.ndarray:
@@ -66,25 +64,9 @@ def start(worlds: int, n: int, spacing: float) -> np.ndarray:
     return np.broadcast_to(hex_cluster(n, spacing), (worlds, n, 2)).copy()
 
 
-def kdtree(pos: np.ndarray, radius: float) -> Neighbours:
-    """The structure from a k-d tree's candidate pairs."""
-    worlds, n, _ = pos.shape
-    x = np.ascontiguousarray(pos[:, :, 0]).reshape(-1)
-    y = np.ascontiguousarray(pos[:, :, 1]).reshape(-1)
-    probe = radius * (1.0 + 2.0**-20)  # the tree's own test may differ in the last bit: a margin
-    if worlds == 1:
-        points = np.stack([x, y], axis=1)
-    else:
-        lift = np.repeat(np.arange(worlds, dtype=np.float64) * (4.0 * probe + 1.0), n)
-        points = np.stack([x, y, lift], axis=1)
-    found = cKDTree(points).query_pairs(probe, output_type="ndarray")
-    return from_candidates(worlds, n, radius, x, y, found[:, 0], found[:, 1])
-
-
 METHODS: dict[str, Callable[[np.ndarray, float], Neighbours]] = {
-    "dense": lambda pos, r: find_neighbours(pos, r, method="dense"),
     "grid": lambda pos, r: find_neighbours(pos, r, method="grid"),
-    "kdtree": kdtree,
+    "kdtree": lambda pos, r: find_neighbours(pos, r, method="kdtree"),
 }
 
 
@@ -129,7 +111,7 @@ def measure(quick: bool = False) -> list[dict[str, object]]:
     rows = []
     for name, pos in cases(quick):
         worlds, n, _ = pos.shape
-        built = {m: f(pos, RADIUS) for m, f in METHODS.items() if m != "dense" or n <= DENSE_MAX}
+        built = {m: f(pos, RADIUS) for m, f in METHODS.items()}
         reference = next(iter(built.values()))
         if not all(_same(reference, other) for other in built.values()):
             raise AssertionError(f"{name}: the methods disagree")
@@ -140,11 +122,11 @@ def measure(quick: bool = False) -> list[dict[str, object]]:
     return rows
 
 
-# -- the reductions a node makes, on the dense (rows, n) radio and on the pairs -------------------------
+# -- the reductions a node makes, on (rows, n) matrices and on the pairs ---------------------------------
 
 
 def _reductions(pos: np.ndarray) -> dict[str, tuple[Callable[[], object], Callable[[], object] | None]]:
-    """Each reduction twice: as a NumPy expression on the dense radio (``None`` where the dense
+    """Each reduction twice: as a NumPy expression on (rows, n) matrices (``None`` where the
     arrays would not fit), and through :mod:`swarmbt.neighbourhood`."""
     worlds, n, _ = pos.shape
     heading = 2.0 * np.pi * rng.uniform(1, 0, rng.stream_id("bench/heading"), np.arange(worlds * n))
@@ -189,17 +171,9 @@ def _reductions(pos: np.ndarray) -> dict[str, tuple[Callable[[], object], Callab
     }
     if n > DENSE_MAX:
         return out
-    radio = hear(
-        pairwise(pos, heading.reshape(worlds, n)),
-        comm_range=RADIUS,
-        message_loss=0.0,
-        seeds=np.zeros(worlds, dtype=np.uint64),
-        step=0,
-        messages=messages,
-        world_of=np.repeat(np.arange(worlds), n),
-    )
-    heard, ranges, bearings = radio.heard, radio.range, radio.bearing
-    rel_x, rel_y = radio.rel_x, radio.rel_y
+    radio = Radio(Neighbourhood(links, messages, cos.reshape(-1), sin.reshape(-1)), np.repeat(np.arange(worlds), n))
+    heard, ranges, bearings = (radio.to_dense(name) for name in ("heard", "range", "bearing"))
+    rel_x, rel_y = radio.to_dense("rel_x"), radio.to_dense("rel_y")
     world_of = np.repeat(np.arange(worlds), n)
 
     def dense_count() -> object:  # hears_role / move_along_force: neighbours & sent == code
@@ -267,12 +241,12 @@ def main() -> None:
         print(json.dumps({"build": rows, "reductions": reductions}, indent=1))
         return
     _table(
-        ["case", "pairs/robot", "dense ms", "grid ms", "kdtree ms"],
+        ["case", "pairs/robot", "grid ms", "kdtree ms"],
         [[r["case"], f"{r['pairs_per_robot']:.1f}", *(_cell(r[m]) for m in METHODS)] for r in rows],
     )
     print()
     _table(
-        ["case", "reduction", "dense ms", "pairs ms"],
+        ["case", "reduction", "matrices ms", "pairs ms"],
         [[r["case"], r["reduction"], _cell(r["dense"]), _cell(r["pairs"])] for r in reductions],
     )
 

@@ -26,7 +26,8 @@ def blank_context(step: int, *, worlds: int = 1, n: int = 1) -> TickContext:
         local=local,
         bb=Blackboard(rows),
         senses=Senses(flags, flags.copy(), flags.copy(), np.full(rows, np.nan)),
-        radio=Radio.from_matrices(np.zeros((rows, n), dtype=bool), pair, pair.copy(), pair.copy(), pair.copy(), {}, world_of),
+        radio=Radio.from_matrices(np.zeros((rows, n), dtype=bool), pair, pair.copy(), pair.copy(), pair.copy(), {},
+                                  world_of),
         hardware=SwarmSpec(),
         roles=("walker", "beacon"),
     )

@@ -1,28 +1,28 @@
-"""The dense and the sparse geometry give the same worlds, bit for bit, and big worlds run.
+"""Every world hears through the pair lists, whatever its size, and the built-in nodes read only them.
 
-``Simulation(neighbours=...)`` forces either path whatever the size of the worlds; here the paper's
-gradient and sweeper trees run on worlds just above the crossover (``DENSE_UP_TO``), where ``auto``
-takes the sparse path, once with each, and every world's state digest must match -- with message
-loss, with a world stopped while the others run, and on both executors. The CLI runs a
+The paper's scenarios run with every ``DeprecationWarning`` an error: no built-in node or world
+stage reads the deprecated (rows, n) matrices of ``ctx.radio``. Worlds of a few hundred robots
+freeze when stopped and give the same digests alone and on both executors; the CLI runs a
 1,000-robot and a 10,000-robot world for a few steps.
 """
 
 from __future__ import annotations
 
 import json
+import warnings
 from typing import Any
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from swarmbt.bt import context
 from swarmbt.cli.app import app
 from swarmbt.scenario.loader import load_scenario
 from swarmbt.sim import Simulation, run_seeds
-from swarmbt.world.neighbours import DENSE_UP_TO
 from tests.shipped import ROOT
 
-ROBOTS = DENSE_UP_TO + 10
+ROBOTS = 260
 
 
 def _scaled(robots: int) -> list[str]:
@@ -34,33 +34,22 @@ def _loaded(name: str, *extra: str) -> Any:
     return load_scenario(ROOT / "scenarios" / f"{name}.yaml", [*_scaled(ROBOTS), *extra])
 
 
-def _digests(loaded: Any, seeds: list[int], steps: int, neighbours: str, executor: str = "batched") -> list[str]:
-    results = run_seeds(loaded.model, loaded.trees, seeds, steps=steps, neighbours=neighbours, executor=executor)
+def _digests(loaded: Any, seeds: list[int], steps: int, executor: str = "batched") -> list[str]:
+    results = run_seeds(loaded.model, loaded.trees, seeds, steps=steps, executor=executor)
     return [r.state_digest for r in results]
 
 
-@pytest.mark.parametrize(
-    ("name", "extra", "steps"),
-    [
-        ("gradient", (), 40),
-        ("gradient", ("swarm.message_loss=0.2", "world.food.distance=4.0"), 40),
-        ("sweeper", (), 30),
-    ],
-    ids=["gradient", "gradient-lossy", "sweeper"],
-)
-@pytest.mark.slow
-def test_paper_trees_just_above_the_crossover_are_the_same_on_both_paths(
-    name: str, extra: tuple[str, ...], steps: int
+@pytest.mark.parametrize(("name", "executor", "steps"), [("gradient", "batched", 60), ("sweeper", "batched", 60),
+                                                         ("adaptive", "batched", 60), ("adaptive", "py_trees", 8)])
+def test_the_paper_scenarios_read_no_deprecated_radio_matrix(
+    name: str, executor: str, steps: int, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    loaded = _loaded(name, *extra)
-    sim = Simulation(loaded.model, loaded.trees, [0], steps=1)
-    assert sim.sparse  # auto: above the crossover, the pairs
-    assert not Simulation(loaded.model, loaded.trees, [0], steps=1, neighbours="dense").sparse
-    dense = _digests(loaded, [0, 1], steps, "dense")
-    sparse = _digests(loaded, [0, 1], steps, "sparse")
-    assert sparse == dense
-    assert _digests(loaded, [0, 1], steps, "auto") == sparse
-    assert len(set(dense)) == 2
+    monkeypatch.setattr(context, "_WARNED", set())  # every attribute would warn afresh
+    loaded = load_scenario(ROOT / "scenarios" / f"{name}.yaml", ["swarm.message_loss=0.1"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        results = run_seeds(loaded.model, loaded.trees, [0, 1], steps=steps, executor=executor)
+    assert [r.steps_run for r in results] == [steps, steps]
 
 
 def test_the_trees_do_something_in_those_steps() -> None:
@@ -75,37 +64,26 @@ def test_the_trees_do_something_in_those_steps() -> None:
 
 
 @pytest.mark.slow
-def test_a_world_stopped_mid_run_is_frozen_and_the_other_unchanged_on_both_paths() -> None:
-    loaded = _loaded("gradient")
-    digests = {}
-    for neighbours in ("dense", "sparse"):
-        sim = Simulation(loaded.model, loaded.trees, [3, 4, 5], steps=30, neighbours=neighbours)
-        for t in range(30):
-            if t == 10:
-                sim.active[1] = False
-                frozen = sim.pos[1].copy()
-            sim.step()
-        assert np.array_equal(sim.pos[1], frozen)
-        digests[neighbours] = [sim.digest(w) for w in range(3)]
-    assert digests["dense"] == digests["sparse"]
-    alone = Simulation(loaded.model, loaded.trees, [5], steps=30, neighbours="sparse")
+def test_a_world_stopped_mid_run_is_frozen_and_the_others_are_as_alone() -> None:
+    loaded = _loaded("gradient", "swarm.message_loss=0.2")
+    sim = Simulation(loaded.model, loaded.trees, [3, 4, 5], steps=30)
+    for t in range(30):
+        if t == 10:
+            sim.active[1] = False
+            frozen = sim.pos[1].copy()
+        sim.step()
+    assert np.array_equal(sim.pos[1], frozen)
+    alone = Simulation(loaded.model, loaded.trees, [5], steps=30)
     alone.run()
-    assert alone.digest(0) == digests["sparse"][2]
+    assert alone.digest(0) == sim.digest(2)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["gradient", "sweeper"])
-def test_the_executors_agree_on_a_world_on_the_sparse_path(name: str) -> None:
+def test_the_executors_agree_on_a_world_of_a_few_hundred_robots(name: str) -> None:
     loaded = _loaded(name)
-    batched = _digests(loaded, [2], 8, "auto")
-    assert _digests(loaded, [2], 8, "auto", executor="py_trees") == batched
-
-
-def test_an_unknown_method_is_refused() -> None:
-    loaded = _loaded("gradient")
-    with pytest.raises(Exception, match="unknown neighbours method 'sparce'") as err:
-        Simulation(loaded.model, loaded.trees, [0], neighbours="sparce")
-    assert "sparse" in str(getattr(err.value, "hint", ""))
+    batched = _digests(loaded, [2], 8)
+    assert _digests(loaded, [2], 8, executor="py_trees") == batched
 
 
 def _cli_run(robots: int, steps: int) -> dict[str, Any]:

@@ -1,9 +1,9 @@
-"""The neighbourhood API gives what the dense radio gives, reduction by reduction, bit for bit.
+"""The neighbourhood API gives what every pair gives, reduction by reduction, bit for bit.
 
-The reference for every case is the dense radio of the same step (:func:`swarmbt.world.radio.hear`
-over :func:`swarmbt.world.geometry.pairwise`) read by plain Python loops over each robot's heard
-senders, and the dense expressions the built-in nodes evaluated on those matrices before they read
-the pairs (the spring sum, the choice ``follow_gradient`` makes). Layouts have ties on purpose:
+The reference for every case is the plain all-pairs computation of the same step
+(:mod:`tests.world.all_pairs`: (rows, n) matrices over every pair) read by plain Python loops over
+each robot's heard senders, and the matrix expressions the built-in nodes evaluated before they
+read the pairs (the spring sum, the choice ``follow_gradient`` makes). Layouts have ties on purpose:
 coincident senders, senders at equal range, equal signal values.
 """
 
@@ -15,11 +15,9 @@ import numpy as np
 import pytest
 
 from swarmbt import pmath
-from swarmbt.bt.context import Radio
 from swarmbt.neighbourhood import NONE, Heard, Neighbourhood, _block_sums, tree_sums
-from swarmbt.world.geometry import pairwise
 from swarmbt.world.neighbours import find_neighbours
-from swarmbt.world.radio import hear
+from tests.world import all_pairs
 
 
 def _bits(a: np.ndarray | np.floating) -> np.ndarray:
@@ -27,13 +25,27 @@ def _bits(a: np.ndarray | np.floating) -> np.ndarray:
 
 
 @dataclass
+class Plain:
+    """Every pair as (rows, n) matrices: who heard whom (in range, self excluded) and each pair's
+    range, bearing and offsets in the receiver's frame."""
+
+    heard: np.ndarray
+    range: np.ndarray
+    bearing: np.ndarray
+    rel_x: np.ndarray
+    rel_y: np.ndarray
+    messages: dict[str, np.ndarray]
+    world_of: np.ndarray
+
+
+@dataclass
 class World:
     n: int
-    radio: Radio  # the dense reference
+    radio: Plain  # the reference
     hood: Neighbourhood
 
     def heard_by(self, row: int) -> list[int]:
-        """The senders (ids within the world) robot ``row`` heard, ascending: the dense answer."""
+        """The senders (ids within the world) robot ``row`` heard, ascending: the reference answer."""
         return np.flatnonzero(self.radio.heard[row]).tolist()
 
     def sent(self, key: str, row: int, j: int) -> object:
@@ -54,20 +66,14 @@ def _world(seed: int, worlds: int, n: int, spread: float, radius: float = 1.0) -
         "puller": rng.uniform(size=(worlds, n)) < 0.2,
     }
     sin, cos = pmath.sincos(heading)
-    radio = hear(
-        pairwise(pos, heading),
-        comm_range=radius,
-        message_loss=0.0,
-        seeds=np.zeros(worlds, dtype=np.uint64),
-        step=0,
-        messages=messages,
-        world_of=np.repeat(np.arange(worlds), n),
-    )
+    every = all_pairs.all_pairs(pos, heading)
+    radio = Plain(all_pairs.within(pos, radius), every.rows("dist"), every.rows("bearing"), every.rows("rel_x"),
+                  every.rows("rel_y"), messages, np.repeat(np.arange(worlds), n))
     hood = Neighbourhood(find_neighbours(pos, radius), messages, cos.reshape(-1), sin.reshape(-1))
     return World(n, radio, hood)
 
 
-CASES = [(1, 2, 0.5), (1, 7, 0.6), (3, 20, 1.5), (2, 129, 3.0), (2, 300, 6.0), (1, 2000, 12.0)]
+CASES = [(1, 2, 0.5), (1, 7, 0.6), (3, 20, 1.5), (2, 129, 3.0), (2, 300, 6.0), (1, 1000, 12.0)]
 IDS = [f"{w}x{n}" for w, n, _ in CASES]
 # the crowded world takes seconds per test: it is in the slow tier, the smaller ones in the fast one
 PARAMS = [
@@ -90,7 +96,7 @@ def _row_sets(rows: int, rng: np.random.Generator) -> list[np.ndarray | None]:
 
 
 @pytest.mark.parametrize(("worlds", "n", "spread"), PARAMS)
-def test_per_pair_values_are_the_dense_radios(worlds: int, n: int, spread: float) -> None:
+def test_per_pair_values_are_every_pairs(worlds: int, n: int, spread: float) -> None:
     world = _world(n, worlds, n, spread)
     rows = worlds * n
     for idx in _row_sets(rows, np.random.default_rng(1)):
@@ -150,7 +156,7 @@ def test_least_nonzero_is_the_loop_and_follow_gradients_choice(worlds: int, n: i
             v, j = _least_by_loop(world, r)
             assert value[k] == v
             assert (pair[k] == NONE) if j is None else (heard.sender_id[pair[k]] == j and heard.receiver[pair[k]] == k)
-    # follow_gradient's own expressions, on the dense rows that hear a value
+    # follow_gradient's own expressions, on the rows that hear a value
     heard = world.hood.of()
     value, pair = heard.least_nonzero("gradient")
     mask = world.radio.heard
@@ -183,7 +189,7 @@ def test_least_nonzero_of_a_mask_and_of_a_flag() -> None:
 
 
 @pytest.mark.parametrize(("worlds", "n", "spread"), PARAMS)
-def test_nearest_is_the_loop_and_a_dense_argmin(worlds: int, n: int, spread: float) -> None:
+def test_nearest_is_the_loop_and_an_argmin_over_every_pair(worlds: int, n: int, spread: float) -> None:
     world = _world(n + 3, worlds, n, spread)
     rows = worlds * n
     for idx in _row_sets(rows, np.random.default_rng(4)):
@@ -230,7 +236,7 @@ def _documented_order(values: list[float]) -> float:
 
 
 @pytest.mark.parametrize(("worlds", "n", "spread"), PARAMS)
-def test_sums_are_the_dense_sums_bit_for_bit(worlds: int, n: int, spread: float) -> None:
+def test_sums_are_the_sums_over_every_pair_bit_for_bit(worlds: int, n: int, spread: float) -> None:
     world = _world(n + 4, worlds, n, spread)
     radio = world.radio
     rows = worlds * n
@@ -238,7 +244,7 @@ def test_sums_are_the_dense_sums_bit_for_bit(worlds: int, n: int, spread: float)
     for idx in _row_sets(rows, np.random.default_rng(5)):
         heard = world.hood.of(idx)
         chosen = np.arange(rows) if idx is None else idx
-        # the spring of spring_force, against the dense expression it replaced
+        # the spring of spring_force, against the matrix expression it replaced
         links = heard.where(heard.range > 0)
         k = a_rc - b / links.range
         fx, fy = links.sum(np.stack([k * links.rel_x, k * links.rel_y]))

@@ -56,7 +56,7 @@ def test_beacon_to_walker_needs_more_than_four_beacons_heard() -> None:
         sim.step()
         ctx = sim.last_ctx
         assert ctx is not None
-        heard_beacons = (ctx.radio.heard & (sent[ctx.radio.world_of] == beacon)).sum(1)
+        heard_beacons = (ctx.radio.to_dense("heard") & (sent[ctx.radio.world_of] == beacon)).sum(1)
         left = (before == beacon) & (sim.bb["role"] != beacon)
         assert (heard_beacons[left] > 4).all()
 
@@ -219,7 +219,7 @@ def test_walkers_become_beacons_only_hearing_one_or_two_beacons_or_at_the_nest_o
         sim.step()
         ctx = sim.last_ctx
         assert ctx is not None
-        from_beacons = ctx.radio.heard & (sent[ctx.radio.world_of] == beacon)
+        from_beacons = ctx.radio.to_dense("heard") & (sent[ctx.radio.world_of] == beacon)
         heard = from_beacons.sum(1)
         nest_values = sent_nest[ctx.radio.world_of]
         knows_nest = (from_beacons & (nest_values > 0)).any(1)  # a beacon that knows the way home

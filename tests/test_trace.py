@@ -98,9 +98,9 @@ def test_range_and_bearing_are_what_the_radio_gave_the_robot() -> None:
         ctx = s.last_ctx
         assert ctx is not None
         for robot in (4, 11):
-            heard = ctx.radio.heard[robot]
+            heard = ctx.radio.to_dense("heard")[robot]
             seen[(s.step_count + 1, robot)] = {
-                int(j): (float(ctx.radio.range[robot, j]), float(ctx.radio.bearing[robot, j]))
+                int(j): (float(ctx.radio.to_dense("range")[robot, j]), float(ctx.radio.to_dense("bearing")[robot, j]))
                 for j in heard.nonzero()[0]
             }
 

@@ -135,21 +135,16 @@ def test_links_drawn_are_the_heard_ones(start_view: dict[str, Any], small: Loade
         assert close(pixel(shot.image, gap), RGB["ARENA"])
 
 
-def test_heard_links_are_the_radios_on_both_paths(small: LoadedScenario) -> None:
-    def links(neighbours: str) -> list[np.ndarray]:
-        sim = Simulation(small.model, small.trees, [4], steps=6, neighbours=neighbours)
-        out = [simulate.heard_links(sim)]
-        for _ in range(6):
-            sim.step()
-            heard = sim.last_ctx.radio.heard[: sim.n] if sim.last_ctx is not None else None
-            assert heard is not None
-            pairs = {(min(i, j), max(i, j)) for i, j in zip(*np.nonzero(heard), strict=True)}
-            got = simulate.heard_links(sim)
-            assert {tuple(p) for p in got.tolist()} == pairs
-            out.append(got)
-        return out
-
-    dense, sparse = links("dense"), links("sparse")
-    assert len(dense[0]) == 0  # nothing heard before the first step
-    assert all(np.array_equal(a, b) for a, b in zip(dense, sparse, strict=True))
-    assert sum(len(x) for x in dense) > 0
+def test_heard_links_are_the_radios(small: LoadedScenario) -> None:
+    sim = Simulation(small.model, small.trees, [4], steps=6)
+    assert len(simulate.heard_links(sim)) == 0  # nothing heard before the first step
+    total = 0
+    for _ in range(6):
+        sim.step()
+        assert sim.last_ctx is not None
+        heard = sim.last_ctx.radio.to_dense("heard")[: sim.n]
+        pairs = {(min(i, j), max(i, j)) for i, j in zip(*np.nonzero(heard), strict=True)}
+        got = simulate.heard_links(sim)
+        assert {tuple(p) for p in got.tolist()} == pairs
+        total += len(got)
+    assert total > 0

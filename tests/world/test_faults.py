@@ -163,14 +163,12 @@ def test_noise_perturbs_the_heard_ranges_only_while_it_holds() -> None:
     assert all((noisy.range[t] >= 0).all() for t in noisy.range)
 
 
-def test_noise_is_the_same_on_the_dense_and_the_sparse_radio() -> None:
+def test_noise_is_the_same_in_a_batch_as_in_a_world_alone() -> None:
     faults = [{"mode": "noise", "range": 0.05, "bearing": 0.2}, {"mode": "radio", "fraction": 0.3, "at": 5}]
     sc = scenario(swarm={"robots": N, "pullers": 0, "comm_range": 1.0}, steps=30, faults=faults)
-    digests = {}
-    for method in ("dense", "sparse"):
-        sim = Simulation(sc, {"t": None}, [2, 3], runner_factory=factory(wander), neighbours=method)
-        digests[method] = [r.state_digest for r in sim.run()]
-    assert digests["dense"] == digests["sparse"]
+    batch = [r.state_digest for r in Simulation(sc, {"t": None}, [2, 3], runner_factory=factory(wander)).run()]
+    alone = [Simulation(sc, {"t": None}, [s], runner_factory=factory(wander)).run()[0].state_digest for s in (2, 3)]
+    assert batch == alone
 
 
 def test_a_hazard_strikes_for_good_at_about_its_rate() -> None:

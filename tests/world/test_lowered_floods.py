@@ -8,23 +8,24 @@ import numpy as np
 import pytest
 import yaml
 
-from swarmbt.bt.context import Blackboard, Senses
+from swarmbt.bt.context import Blackboard, Radio, Senses
 from swarmbt.scenario.loader import load_scenario_text
 from swarmbt.scenario.model import Scenario
 from swarmbt.sim import Simulation, builtin_keys
-from swarmbt.world.geometry import pairwise
 from swarmbt.world.neighbours import find_neighbours
-from swarmbt.world.radio import Radio, hear, hear_pairs
+from swarmbt.world.radio import hear
 from swarmbt.world.signals import EPOCHS, MAX_AGE, WINDOW, SignalLayer, flood_version_keys
+from tests.world import all_pairs
 
 SPACING = 0.8  # robots on a line this far apart, with a 1 m radio: each hears its two neighbours
 
 
 class Line:
-    """Robots fixed in place, only the signal stage running, flood ``f`` lowerable. ``sparse``
-    hears through the pair lists, otherwise through the dense matrices; ``cut`` drops links."""
+    """Robots fixed in place, only the signal stage running, flood ``f`` lowerable. ``plain`` hears
+    through a radio made from the plain all-pairs mask (:mod:`tests.world.all_pairs`) instead of the
+    world's pair lists; ``cut`` drops links."""
 
-    def __init__(self, n: int = 10, *, loss: float = 0.0, sparse: bool = False, seed: int = 0) -> None:
+    def __init__(self, n: int = 10, *, loss: float = 0.0, plain: bool = False, seed: int = 0) -> None:
         self.n = n
         self.pos = np.asarray([[(SPACING * i, 0.0) for i in range(n)]])
         scenario = Scenario.model_validate({
@@ -40,7 +41,7 @@ class Line:
         self.layer.compose(self.bb, self.messages, 1, n)
         z = np.zeros(n, dtype=bool)
         self.senses = Senses(z, z, z, np.full(n, np.nan))
-        self.loss, self.sparse, self.seed = loss, sparse, seed
+        self.loss, self.plain, self.seed = loss, plain, seed
         self.t = 0
         self.cut: set[tuple[int, int]] = set()  # links (i, i + 1) that are down
 
@@ -67,15 +68,15 @@ class Line:
         self.layer.compose(self.bb, self.messages, 1, self.n)
         pos = self._positions()
         seeds, world_of = np.asarray([self.seed], np.uint64), np.zeros(self.n, dtype=np.intp)
-        radio: Radio
-        if self.sparse:
-            ones, zeros = np.ones(self.n), np.zeros(self.n)
-            radio = hear_pairs(find_neighbours(pos, 1.0, method="grid"), comm_range=1.0, message_loss=self.loss,
-                               seeds=seeds, step=self.t, messages=self.messages, world_of=world_of,
-                               cos=ones, sin=zeros)
+        if self.plain:
+            every = all_pairs.all_pairs(pos)
+            heard = all_pairs.heard(pos, 1.0, self.loss, seeds, self.t)
+            radio = Radio.from_matrices(heard, every.rows("dist"), every.rows("bearing"), every.rows("rel_x"),
+                                        every.rows("rel_y"), self.messages, world_of)
         else:
-            radio = hear(pairwise(pos, np.zeros((1, self.n))), comm_range=1.0, message_loss=self.loss,
-                         seeds=seeds, step=self.t, messages=self.messages, world_of=world_of)
+            ones, zeros = np.ones(self.n), np.zeros(self.n)
+            radio = hear(find_neighbours(pos, 1.0), comm_range=1.0, message_loss=self.loss, seeds=seeds,
+                         step=self.t, messages=self.messages, world_of=world_of, cos=ones, sin=zeros)
         self.layer.update(self.bb, self.senses, radio, np.ones(self.n, dtype=bool))
 
     def state(self) -> list[tuple[int, bool]]:
@@ -85,13 +86,8 @@ class Line:
         return tuple(self.bb[k].copy() for k in ("f", "f.epoch", "f.age", "f.heals"))
 
 
-@pytest.fixture(params=[False, True], ids=["dense", "pairs"])
-def sparse(request: pytest.FixtureRequest) -> bool:
-    return bool(request.param)
-
-
-def test_a_raise_then_a_lower_reach_each_robot_of_a_line_after_its_hop_distance(sparse: bool) -> None:
-    line = Line(sparse=sparse)
+def test_a_raise_then_a_lower_reach_each_robot_of_a_line_after_its_hop_distance() -> None:
+    line = Line()
     line.raise_(0)
     arrival = np.full(10, -1)
     for t in range(1, 12):
@@ -115,21 +111,21 @@ def test_a_raise_then_a_lower_reach_each_robot_of_a_line_after_its_hop_distance(
     assert line.state() == [(1, False)] * 10
 
 
-def test_the_pairs_and_the_dense_path_give_the_same_keys_step_by_step() -> None:
-    dense, pairs = Line(loss=0.3, seed=4), Line(loss=0.3, seed=4, sparse=True)
+def test_the_pairs_give_the_keys_of_the_plain_all_pairs_radio_step_by_step() -> None:
+    plain, pairs = Line(loss=0.3, seed=4, plain=True), Line(loss=0.3, seed=4)
     for t in range(60):
-        for line in (dense, pairs):
+        for line in (plain, pairs):
             if t % 13 == 0:
                 line.raise_(t % 10)
             if t % 17 == 5:
                 line.lower((3 * t) % 10)
             line.step()
-        for a, b in zip(dense.keys(), pairs.keys(), strict=True):
+        for a, b in zip(plain.keys(), pairs.keys(), strict=True):
             assert np.array_equal(a, b)
 
 
-def test_a_split_line_rejoins_and_the_part_cut_off_takes_the_latest_version(sparse: bool) -> None:
-    line = Line(sparse=sparse)
+def test_a_split_line_rejoins_and_the_part_cut_off_takes_the_latest_version() -> None:
+    line = Line()
     line.raise_(0)
     for _ in range(10):
         line.step()
@@ -154,8 +150,8 @@ def test_a_split_line_rejoins_and_the_part_cut_off_takes_the_latest_version(spar
     assert line.state() == [(1, True)] * 10
 
 
-def test_after_a_long_split_the_old_part_heals_through_the_window(sparse: bool) -> None:
-    line = Line(sparse=sparse)
+def test_after_a_long_split_the_old_part_heals_through_the_window() -> None:
+    line = Line()
     line.raise_(0)
     for _ in range(10):
         line.step()
@@ -171,8 +167,8 @@ def test_after_a_long_split_the_old_part_heals_through_the_window(sparse: bool) 
 
 
 @pytest.mark.parametrize("first", ["raise", "lower"])
-def test_a_raise_and_a_lower_made_at_the_same_step_resolve_alike_everywhere(sparse: bool, first: str) -> None:
-    line = Line(sparse=sparse)
+def test_a_raise_and_a_lower_made_at_the_same_step_resolve_alike_everywhere(first: str) -> None:
+    line = Line()
     line.raise_(9)
     for _ in range(3):
         line.step()  # robots 6-9 hold it raised, 0-5 lowered
@@ -188,7 +184,7 @@ def test_a_raise_and_a_lower_made_at_the_same_step_resolve_alike_everywhere(spar
 def test_twenty_percent_message_loss_only_delays_the_lower() -> None:
     reached = []
     for seed in range(20):
-        line = Line(loss=0.2, seed=seed, sparse=seed % 2 == 1)
+        line = Line(loss=0.2, seed=seed)
         line.raise_(0)
         for _ in range(40):
             line.step()
@@ -209,10 +205,9 @@ def test_twenty_percent_message_loss_only_delays_the_lower() -> None:
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_any_starting_state_of_the_keys_settles_and_the_next_operation_reaches_everyone(sparse: bool,
-                                                                                         seed: int) -> None:
+def test_any_starting_state_of_the_keys_settles_and_the_next_operation_reaches_everyone(seed: int) -> None:
     rng = np.random.default_rng(seed)
-    line = Line(sparse=sparse)
+    line = Line()
     line.bb["f"][:] = rng.integers(0, 2, 10).astype(bool)
     line.bb["f.epoch"][:] = rng.integers(-128, 128, 10)
     line.bb["f.age"][:] = rng.integers(-128, 128, 10)
@@ -261,17 +256,17 @@ ALARM = {
 }
 
 
-def _alarm_sim(executor: str, neighbours: str) -> Simulation:
+def _alarm_sim(executor: str) -> Simulation:
     loaded = load_scenario_text(yaml.safe_dump(ALARM))
-    sim = Simulation(loaded.model, loaded.trees, [5, 6], executor=executor, neighbours=neighbours)
+    sim = Simulation(loaded.model, loaded.trees, [5, 6], executor=executor)
     sim.run()
     return sim
 
 
 def test_a_colony_raised_and_lowered_again_and_again_gives_equal_digests_in_both_executors() -> None:
-    sims = [_alarm_sim(e, nb) for e, nb in (("batched", "dense"), ("py_trees", "dense"), ("batched", "sparse"))]
+    sims = [_alarm_sim(e) for e in ("batched", "py_trees")]
     digests = [[s.digest(w) for w in range(2)] for s in sims]
-    assert digests[0] == digests[1] == digests[2]
+    assert digests[0] == digests[1]
     at_nest = sims[0].results()[0]
     switches = at_nest.switches
     assert [(s["from"], s["occurrence"]) for s in switches[:4]] == [

@@ -1,10 +1,10 @@
-"""The sparse neighbour structure holds exactly the dense arrays' pairs, with the same bits.
+"""The neighbour structure holds exactly the pairs of a plain all-pairs computation, with its bits.
 
-Every case compares against :mod:`swarmbt.world.geometry` itself -- the pairs ``within`` keeps,
-their ``dx``/``dy``/``dist``, the near pairs, the receiver-frame offsets -- for the dense and the
-grid paths alike, on layouts made to be awkward: pairs at exactly the radius and a last bit either
-side of it, coincident robots, a lone robot, worlds where nobody hears anybody, several worlds in
-one batch, and 2 to 2,000 robots.
+Every case compares against :mod:`tests.world.all_pairs` -- every pair ``distance <= radius``,
+its ``dx``/``dy``/``dist``, the near pairs, the receiver-frame offsets -- for the grid and the k-d
+tree alike, on layouts made to be awkward: pairs at exactly the radius and a last bit either side
+of it, coincident robots, a lone robot, worlds where nobody hears anybody, several worlds in one
+batch, and 2 to 1,200 robots.
 """
 
 from __future__ import annotations
@@ -16,31 +16,30 @@ import pytest
 
 from swarmbt import pmath
 from swarmbt.world import neighbours
-from swarmbt.world.geometry import pairwise, within
-from swarmbt.world.neighbours import DENSE_UP_TO, Method, Neighbours, find_neighbours, from_candidates
-from swarmbt.world.radio import hear
+from swarmbt.world.neighbours import KDTREE_UP_TO, Method, Neighbours, find_neighbours, from_candidates
+from tests.world import all_pairs as ref
 
-METHODS: tuple[Method, ...] = ("dense", "grid", "auto")
-
-
-def _bits(a: np.ndarray) -> np.ndarray:
-    return np.ascontiguousarray(a, dtype=np.float64).view(np.int64)
+METHODS: tuple[Method, ...] = ("grid", "kdtree", "auto")
+_bits = ref.bits
 
 
-def _dense_pairs(pos: np.ndarray, radius: float) -> tuple[np.ndarray, ...]:
-    """(world, i, j, dx, dy, dist) of every pair ``within`` keeps, from geometry's own arrays."""
-    w, n, _ = pos.shape
+def _plain_pairs(pos: np.ndarray, radius: float) -> tuple[np.ndarray, ...]:
+    """(world, i, j, dx, dy, dist) of every pair at most ``radius`` apart, from every pair."""
+    n = pos.shape[1]
     with np.errstate(invalid="ignore"):  # inf - inf at non-finite positions
-        pairs = pairwise(pos, np.zeros((w, n)))
-        mask = within(pairs, radius)
-        mask[:, np.arange(n), np.arange(n)] = False
-        ww, i, j = np.nonzero(mask)
-        return ww, i, j, pairs.dx[ww, i, j], pairs.dy[ww, i, j], pairs.dist[ww, i, j]
+        x, y = pos[:, :, 0], pos[:, :, 1]
+        dx = x[:, None, :] - x[:, :, None]
+        dy = y[:, None, :] - y[:, :, None]
+        dist = np.sqrt(dx * dx + dy * dy)
+        mask = dist <= radius
+    mask[:, np.arange(n), np.arange(n)] = False
+    ww, i, j = np.nonzero(mask)
+    return ww, i, j, dx[ww, i, j], dy[ww, i, j], dist[ww, i, j]
 
 
-def _assert_is_dense(nb: Neighbours, pos: np.ndarray, radius: float) -> None:
+def _assert_is_plain(nb: Neighbours, pos: np.ndarray, radius: float) -> None:
     w, n, _ = pos.shape
-    ww, i, j, dx, dy, dist = _dense_pairs(pos, radius)
+    ww, i, j, dx, dy, dist = _plain_pairs(pos, radius)
     assert (nb.worlds, nb.n, nb.radius) == (w, n, radius)
     np.testing.assert_array_equal(nb.receivers, ww * n + i)
     np.testing.assert_array_equal(nb.senders, ww * n + j)
@@ -66,18 +65,19 @@ def _awkward(rng: np.random.Generator, worlds: int, n: int, spread: float) -> np
 @pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize(
     ("worlds", "n", "spread"),
-    [(1, 2, 0.6), (1, 2, 5.0), (4, 20, 2.0), (3, 300, 8.0), (1, 2000, 20.0), (2, 2000, 4.0)],
+    [(1, 2, 0.6), (1, 2, 5.0), (4, 20, 2.0), (3, 300, 8.0), (1, 1200, 16.0), (2, 1000, 3.0)],
 )
-def test_the_pairs_and_their_bits_are_the_dense_arrays(method: Method, worlds: int, n: int, spread: float) -> None:
+def test_the_pairs_and_their_bits_are_every_pairs_within_range(method: Method, worlds: int, n: int,
+                                                               spread: float) -> None:
     pos = _awkward(np.random.default_rng(n + worlds), worlds, n, spread)
     nb = find_neighbours(pos, 1.0, method=method)
-    _assert_is_dense(nb, pos, 1.0)
+    _assert_is_plain(nb, pos, 1.0)
     if n >= 20:
         assert (nb.dist == 1.0).any()  # the snapped robots do put pairs at exactly the range
         assert (nb.dist == 0.0).any()  # and the coincident ones at zero
 
 
-@pytest.mark.parametrize("method", ("dense", "grid"))
+@pytest.mark.parametrize("method", ("grid", "kdtree"))
 def test_a_pair_at_the_radius_counts_and_one_a_bit_beyond_does_not(method: Method) -> None:
     # for many radii r: a pair r apart along x, one sqrt(r² + ε) apart, and 3-4-5 diagonals
     radii = [0.1, 0.3, 0.7, 1.0, 1.1, 2.5, 1e-3, 123.456]
@@ -85,15 +85,15 @@ def test_a_pair_at_the_radius_counts_and_one_a_bit_beyond_does_not(method: Metho
         beyond = np.nextafter(r, np.inf)
         pos = np.array([[[0.0, 0.0], [r, 0.0], [0.0, beyond], [0.6 * r, 0.8 * r], [-beyond, 0.0]]])
         nb = find_neighbours(pos, r, method=method)
-        _assert_is_dense(nb, pos, r)
+        _assert_is_plain(nb, pos, r)
         heard_by_0 = nb.senders[nb.indptr[0] : nb.indptr[1]].tolist()
         assert 1 in heard_by_0 and 2 not in heard_by_0 and 4 not in heard_by_0
 
 
 def test_the_squared_test_agrees_with_the_distances_where_it_is_close() -> None:
     # 4000 worlds of two robots whose distance is within a few ulps of the radius (the x offset
-    # rounds it): where sqrt and the square disagree, the structure must side with the dense
-    # arrays (distance <= radius)
+    # rounds it): where sqrt and the square disagree, the structure must side with the distance
+    # (distance <= radius)
     rng = np.random.default_rng(5)
     angle = rng.uniform(0, 2 * np.pi, 4000)
     sin, cos = pmath.sincos(angle)
@@ -102,9 +102,9 @@ def test_the_squared_test_agrees_with_the_distances_where_it_is_close() -> None:
     pos[:, 1, 0] = 100.0 * np.arange(len(angle))
     pos[:, 0, 0] = pos[:, 1, 0] + r * cos
     pos[:, 0, 1] = r * sin
-    for method in ("dense", "grid"):
+    for method in ("grid", "kdtree"):
         nb = find_neighbours(pos, r, method=method)
-        _assert_is_dense(nb, pos, r)
+        _assert_is_plain(nb, pos, r)
     kept = len(find_neighbours(pos, r)) // 2
     assert 0 < kept < len(angle)  # both sides of the boundary occur
 
@@ -117,13 +117,13 @@ def test_edge_cases(method: Method) -> None:
     # two worlds at the same place never hear each other; the second world's robots are far apart
     pos = np.array([[[0.0, 0.0], [0.5, 0.0], [0.0, 0.5]], [[0.0, 0.0], [10.0, 0.0], [0.0, 10.0]]])
     nb = find_neighbours(pos, 1.0, method=m)
-    _assert_is_dense(nb, pos, 1.0)
+    _assert_is_plain(nb, pos, 1.0)
     assert nb.counts().tolist() == [2, 2, 2, 0, 0, 0]
     # everyone on one spot: all hear all, at zero range; a zero radius keeps exactly those pairs
     same = np.zeros((2, 5, 2))
     for radius in (1.0, 0.0):
         nb = find_neighbours(same, radius, method=m)
-        _assert_is_dense(nb, same, radius)
+        _assert_is_plain(nb, same, radius)
         assert len(nb) == 2 * 5 * 4
     for empty in (np.zeros((2, 0, 2)), np.zeros((0, 4, 2))):
         assert len(find_neighbours(empty, 1.0, method=m)) == 0
@@ -133,22 +133,22 @@ def test_edge_cases(method: Method) -> None:
 def test_robots_at_non_finite_positions_hear_nobody(method: Method) -> None:
     pos = np.array([[[0.0, 0.0], [np.nan, 0.0], [0.3, 0.0], [np.inf, 0.0], [0.0, -np.inf]]])
     nb = find_neighbours(pos, 1.0, method=method)
-    _assert_is_dense(nb, pos, 1.0)
+    _assert_is_plain(nb, pos, 1.0)
     assert nb.counts().tolist() == [1, 0, 1, 0, 0]
 
 
 def test_far_from_the_origin_and_a_tiny_radius_against_a_wide_spread() -> None:
     rng = np.random.default_rng(11)
     far = _awkward(rng, 2, 300, 3.0) + 987_654.321
-    _assert_is_dense(find_neighbours(far, 1.0, method="grid"), far, 1.0)
+    _assert_is_plain(find_neighbours(far, 1.0, method="grid"), far, 1.0)
     wide = rng.uniform(-1e6, 1e6, (1, 300, 2))
     wide[0, 1] = wide[0, 0] + [1e-7, 0.0]  # a pair far closer than the cells can be
     nb = find_neighbours(wide, 1e-6, method="grid")
-    _assert_is_dense(nb, wide, 1e-6)
+    _assert_is_plain(nb, wide, 1e-6)
     assert len(nb) == 2
 
 
-def test_auto_is_dense_for_small_worlds_and_the_grid_beyond(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_auto_is_the_kdtree_for_small_batches_and_the_grid_beyond(monkeypatch: pytest.MonkeyPatch) -> None:
     used: list[str] = []
 
     def spy(name: str) -> Callable[[np.ndarray, float], Neighbours]:
@@ -160,62 +160,48 @@ def test_auto_is_dense_for_small_worlds_and_the_grid_beyond(monkeypatch: pytest.
 
         return build
 
-    for name in ("_dense", "_grid"):
+    for name in ("_kdtree", "_grid"):
         monkeypatch.setattr(neighbours, name, spy(name))
     rng = np.random.default_rng(2)
-    for n in (DENSE_UP_TO, DENSE_UP_TO + 1):
-        pos = _awkward(rng, 2, n, 4.0)
-        _assert_is_dense(find_neighbours(pos, 1.0), pos, 1.0)
-    infinite = _awkward(rng, 1, DENSE_UP_TO + 5, 4.0)
-    nb = find_neighbours(infinite, np.inf)  # only the dense path serves an infinite radius
-    assert len(nb) == (DENSE_UP_TO + 5) * (DENSE_UP_TO + 4)
-    assert used == ["_dense", "_grid", "_dense"]
+    for worlds, n in ((1, KDTREE_UP_TO), (1, KDTREE_UP_TO + 1), (10, 20), (20, 20)):
+        pos = _awkward(rng, worlds, n, 4.0)
+        _assert_is_plain(find_neighbours(pos, 1.0), pos, 1.0)
+    assert used == ["_kdtree", "_grid", "_kdtree", "_grid"]
 
 
-def test_within_and_near_give_the_dense_answers_for_a_smaller_radius() -> None:
+def test_within_and_near_give_the_plain_answers_for_a_smaller_radius() -> None:
     rng = np.random.default_rng(3)
     pos = _awkward(rng, 3, 300, 6.0)
-    heading = rng.uniform(-np.pi, np.pi, (3, 300))
     nb = find_neighbours(pos, 1.0, method="grid")
     for r in (0.25, 0.5, 1.0):
-        _assert_is_dense(nb.within(r), pos, r)  # the radio's comparison
+        _assert_is_plain(nb.within(r), pos, r)  # the radio's comparison
     near_range = 0.25  # the near pairs: strictly closer
-    dense = pairwise(pos, heading, near_range=near_range)
     got = nb.within(near_range, strict=True).near()
-    for a, b in zip(got, dense.near, strict=True):
+    for a, b in zip(got, np.nonzero(ref.within(pos, near_range, strict=True).reshape(3, 300, 300)), strict=True):
         np.testing.assert_array_equal(a, b)
     assert (nb.dist == near_range).any()  # the lattice puts pairs on the boundary
     with pytest.raises(ValueError, match="beyond"):
         nb.within(1.5)
 
 
-def test_relative_offsets_are_the_dense_receiver_frame_offsets() -> None:
+def test_relative_offsets_are_the_receiver_frame_offsets_of_every_pair() -> None:
     rng = np.random.default_rng(4)
     pos = _awkward(rng, 2, 300, 5.0)
     heading = rng.uniform(-np.pi, np.pi, (2, 300))
     sin, cos = pmath.sincos(heading)
     nb = find_neighbours(pos, 1.0)
     rel_x, rel_y = nb.relative(cos, sin)
-    dense = pairwise(pos, heading)
+    every = ref.all_pairs(pos, heading)
     w, i, j = nb.near()
-    np.testing.assert_array_equal(_bits(rel_x), _bits(dense.rel_x[w, i, j]))
-    np.testing.assert_array_equal(_bits(rel_y), _bits(dense.rel_y[w, i, j]))
+    np.testing.assert_array_equal(_bits(rel_x), _bits(every.rel_x[w, i, j]))
+    np.testing.assert_array_equal(_bits(rel_y), _bits(every.rel_y[w, i, j]))
 
 
-def test_the_dense_mask_is_the_radios_and_where_drops_pairs_in_order() -> None:
+def test_the_dense_mask_is_every_pair_in_range_and_where_drops_pairs_in_order() -> None:
     rng = np.random.default_rng(6)
     pos = _awkward(rng, 3, 40, 3.0)
     nb = find_neighbours(pos, 1.0)
-    radio = hear(
-        pairwise(pos, np.zeros((3, 40))),
-        comm_range=1.0,
-        message_loss=0.0,
-        seeds=np.zeros(3, dtype=np.uint64),
-        step=0,
-        messages={},
-        world_of=np.repeat(np.arange(3), 40),
-    )
-    np.testing.assert_array_equal(nb.dense(), radio.heard)
+    np.testing.assert_array_equal(nb.to_dense(), ref.within(pos, 1.0))
     keep = rng.uniform(size=len(nb)) < 0.5
     few = nb.where(keep)
     np.testing.assert_array_equal(few.senders, nb.senders[keep])
@@ -233,7 +219,7 @@ def test_any_index_may_propose_candidates_the_exact_test_decides() -> None:
     a, b = np.triu_indices(60, k=1)  # every pair of each world: far too many candidates
     a = np.concatenate([a, a + 60])
     b = np.concatenate([b, b + 60])
-    _assert_is_dense(from_candidates(2, 60, 1.0, x, y, a, b), pos, 1.0)
+    _assert_is_plain(from_candidates(2, 60, 1.0, x, y, a, b), pos, 1.0)
 
 
 def test_bad_arguments_are_refused() -> None:
@@ -243,8 +229,8 @@ def test_bad_arguments_are_refused() -> None:
         find_neighbours(np.zeros((1, 3, 2)), -1.0)
     with pytest.raises(ValueError, match="at least 0"):
         find_neighbours(np.zeros((1, 3, 2)), np.nan)
-    with pytest.raises(ValueError, match="finite radius"):
-        find_neighbours(np.zeros((1, 3, 2)), np.inf, method="grid")
+    with pytest.raises(ValueError, match="finite"):
+        find_neighbours(np.zeros((1, 3, 2)), np.inf)
     with pytest.raises(ValueError, match="unknown method"):
         find_neighbours(np.zeros((1, 3, 2)), 1.0, method="tree")  # type: ignore[arg-type]
 

@@ -9,8 +9,8 @@ import pytest
 from swarmbt.scenario.loader import load_scenario, load_scenario_text
 from swarmbt.sim import Simulation, run_seeds
 from swarmbt.world.arena import Arena, capsules_of, nearest_offsets
-from swarmbt.world.geometry import near_pairs, pairwise
 from swarmbt.world.motion import governor
+from swarmbt.world.neighbours import find_neighbours
 from swarmbt.world.senses import obstacles_ahead
 from tests.shipped import ROOT
 
@@ -71,23 +71,22 @@ def test_a_robot_senses_a_wall_ahead_and_the_governor_stops_it_short() -> None:
     contacts = arena.contacts(pos)
     ahead = obstacles_ahead(contacts, cos, sin, r, (1, 3))
     assert ahead.tolist() == [[True, True, False]]
-    pairs = near_pairs(pairwise(pos, heading, 3.5 * r + 2 * v))
+    pairs = find_neighbours(pos, 3.5 * r + 2 * v).near_pairs(3.5 * r + 2 * v)
     capped = governor(np.full((1, 3), v), (cos, sin), pos, pairs, body_radius=r, arena_radius=None,
                       max_speed=v, contacts=contacts)
     gap = 0.06 - r
     assert np.isclose(capped[0, 0], gap) and capped[0, 1] > gap and capped[0, 2] == v
 
 
-def test_a_world_with_obstacles_is_the_same_on_both_executors_and_both_paths() -> None:
+def test_a_world_with_obstacles_is_the_same_on_both_executors_and_alone() -> None:
     sc = load_scenario_text(ROOM)
     digests = {}
     for executor in ("batched", "py_trees"):
-        for path in ("dense", "sparse"):
-            res = run_seeds(sc.model, sc.trees, [0, 1], executor=executor, steps=20, neighbours=path)
-            digests[executor, path] = [r.state_digest for r in res]
+        res = run_seeds(sc.model, sc.trees, [0, 1], executor=executor, steps=20)
+        digests[executor] = [r.state_digest for r in res]
     assert len({tuple(d) for d in digests.values()}) == 1
     alone = run_seeds(sc.model, sc.trees, [1], steps=20)
-    assert alone[0].state_digest == digests["batched", "dense"][1]
+    assert alone[0].state_digest == digests["batched"][1]
 
 
 @pytest.mark.slow

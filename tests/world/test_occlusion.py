@@ -1,5 +1,5 @@
 """Occlusion (``swarm.occlusion``): the geometry of a blocked link, the grid index against the
-plain all-pairs test, and worlds whose walls stop messages on both code paths."""
+plain all-pairs test, and worlds whose walls stop messages."""
 
 from __future__ import annotations
 
@@ -7,17 +7,16 @@ import json
 from typing import Any
 
 import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from swarmbt.scenario.loader import load_scenario
 from swarmbt.scenario.model import ArenaSpec, WorldSpec
 from swarmbt.sim import Simulation, run_seeds
-from swarmbt.world.neighbours import Neighbours, from_candidates, from_mask
+from swarmbt.world.neighbours import Neighbours, from_candidates
 from swarmbt.world.occlusion import Occluders, Occlusion, blocked_plain, occluders_of, wall_edges
-from swarmbt.world.radio import SparseRadio
 from tests.shipped import ROOT
+from tests.world import all_pairs
 
 
 def _links(points: list[tuple[float, float]]) -> tuple[Neighbours, np.ndarray, np.ndarray]:
@@ -25,8 +24,8 @@ def _links(points: list[tuple[float, float]]) -> tuple[Neighbours, np.ndarray, n
     xy = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     n = len(xy)
     x, y = xy[:, 0].copy(), xy[:, 1].copy()
-    everyone = ~np.eye(n, dtype=np.bool_)
-    return from_mask(everyone, x, y, 1, n), x, y
+    a, b = np.triu_indices(n, k=1)
+    return from_candidates(1, n, np.inf, x, y, a, b), x, y
 
 
 def _world(data: dict[str, Any]) -> WorldSpec:
@@ -179,20 +178,20 @@ def _crossing(pos: np.ndarray) -> np.ndarray:
     return np.asarray(apart & straddle)
 
 
-def _crossings(occlusion: bool, neighbours: str = "auto") -> list[int]:
+def _crossings(occlusion: bool) -> list[int]:
     """Heard links across the wall, at every step of a short run.
 
     An observer (:meth:`Simulation.observe`) runs after each step, when ``last_ctx.radio`` holds the
     step's links; they were heard at the positions the step started from, which the observer kept
     from its previous call."""
     loaded = _gradient(f"swarm.occlusion={str(occlusion).lower()}")
-    sim = Simulation(loaded.model, loaded.trees, [_SEED], steps=25, neighbours=neighbours)
+    sim = Simulation(loaded.model, loaded.trees, [_SEED], steps=25)
     found: list[int] = []
     before: list[np.ndarray] = []
 
     def check(s: Simulation) -> None:
         if s.last_ctx is not None:
-            heard = s.last_ctx.radio.heard.reshape(s.n, s.n)
+            heard = s.last_ctx.radio.to_dense("heard").reshape(s.n, s.n)
             found.append(int((heard & _crossing(before[-1][0])).sum()))
         before.append(s.pos.copy())
 
@@ -201,47 +200,49 @@ def _crossings(occlusion: bool, neighbours: str = "auto") -> list[int]:
     return found
 
 
-@pytest.mark.parametrize("neighbours", ["dense", "sparse"])
-def test_no_heard_link_crosses_the_wall_at_any_step(neighbours: str) -> None:
-    blocked = _crossings(True, neighbours)
+def test_no_heard_link_crosses_the_wall_at_any_step() -> None:
+    blocked = _crossings(True)
     assert len(blocked) == 25
     assert sum(blocked) == 0
     assert sum(_crossings(False)) > 0  # without occlusion, robots on either side hear each other
 
 
-def _digests(loaded: Any, neighbours: str, executor: str = "batched") -> list[str]:
-    results = run_seeds(loaded.model, loaded.trees, [0, 1], steps=25, neighbours=neighbours, executor=executor)
+def _digests(loaded: Any, executor: str = "batched") -> list[str]:
+    results = run_seeds(loaded.model, loaded.trees, [0, 1], steps=25, executor=executor)
     return [r.state_digest for r in results]
 
 
-def test_both_paths_and_both_executors_drop_the_same_links() -> None:
+def test_both_executors_drop_the_same_links_and_a_world_alone_too() -> None:
     loaded = _gradient("swarm.message_loss=0.2")
-    dense = _digests(loaded, "dense")
-    assert _digests(loaded, "sparse") == dense
-    assert _digests(loaded, "dense", "py_trees") == dense
+    batched = _digests(loaded)
+    assert _digests(loaded, "py_trees") == batched
     open_air = load_scenario(ROOT / "scenarios" / "gradient.yaml", [*_OPEN, "swarm.message_loss=0.2"])
-    assert _digests(open_air, "dense") != dense  # the wall changed what was heard
-    alone = run_seeds(loaded.model, loaded.trees, [1], steps=25, neighbours="sparse")
-    assert alone[0].state_digest == dense[1]  # a world's run does not depend on its batch
+    assert _digests(open_air) != batched  # the wall changed what was heard
+    alone = run_seeds(loaded.model, loaded.trees, [1], steps=25)
+    assert alone[0].state_digest == batched[1]  # a world's run does not depend on its batch
 
 
-def test_both_paths_hear_the_same_links_each_step() -> None:
+def test_the_links_heard_each_step_are_every_pair_in_range_the_plain_test_leaves_open() -> None:
     loaded = _gradient()
-    seen: dict[str, list[list[tuple[int, int]]]] = {"dense": [], "sparse": []}
-    for path, links in seen.items():
-        sim = Simulation(loaded.model, loaded.trees, [5], steps=10, neighbours=path)
-        sim.observe_decisions(lambda s, links=links: links.append(_heard_pairs(s)))
-        sim.run()
-    assert seen["dense"] == seen["sparse"]
-    assert all(len(step) for step in seen["dense"])
+    comm = loaded.model.swarm.comm_range
+    occ = occluders_of(loaded.model.world)
+    steps: list[int] = []
 
+    def check(s: Simulation) -> None:  # after decide: the positions are still those heard at
+        assert s.last_ctx is not None
+        x, y = s.pos[:, :, 0].reshape(-1), s.pos[:, :, 1].reshape(-1)
+        i, j = np.nonzero(all_pairs.within(s.pos, comm))
+        every = from_candidates(1, s.n, comm, x, y, i[i < j], j[i < j])
+        want = every.where(~blocked_plain(every, x, y, occ))
+        got = s.last_ctx.radio.links
+        assert np.array_equal(got.receivers, want.receivers) and np.array_equal(got.senders, want.senders)
+        assert len(want) < len(every)  # the wall blocked some
+        steps.append(s.step_count)
 
-def _heard_pairs(sim: Simulation) -> list[tuple[int, int]]:
-    assert sim.last_ctx is not None
-    radio = sim.last_ctx.radio
-    links = radio.links if isinstance(radio, SparseRadio) else from_mask(radio.heard, sim.pos[:, :, 0],
-                                                                           sim.pos[:, :, 1], sim.worlds, sim.n)
-    return list(zip(links.receivers.tolist(), links.senders.tolist(), strict=True))
+    sim = Simulation(loaded.model, loaded.trees, [5], steps=10)
+    sim.observe_decisions(check)
+    sim.run()
+    assert len(steps) == 10
 
 
 def test_without_occlusion_no_occlusion_code_runs() -> None:

@@ -5,27 +5,24 @@ from __future__ import annotations
 from collections import deque
 
 import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from swarmbt import pmath
 from swarmbt.bt.context import Blackboard, Senses
 from swarmbt.scenario.model import Scenario
 from swarmbt.sim import builtin_keys
-from swarmbt.world.geometry import pairwise
 from swarmbt.world.neighbours import find_neighbours
-from swarmbt.world.radio import Radio, hear, hear_pairs
+from swarmbt.world.radio import hear
 from swarmbt.world.signals import SignalLayer
+from tests.world import all_pairs
 
 
 class StaticSwarm:
     """Robots fixed in place; only the signal stage runs. Sources are robots flagged ``puller``, and
-    for ``h`` robots that hear a beacon (role 1). ``sparse`` hears through the list of pairs
-    (:func:`hear_pairs`) instead of the dense matrices."""
+    for ``h`` robots that hear a beacon (role 1)."""
 
-    def __init__(
-        self, pos: np.ndarray, *, max_hops: int = 40, loss: float = 0.0, comm: float = 1.0, sparse: bool = False
-    ) -> None:
+    def __init__(self, pos: np.ndarray, *, max_hops: int = 40, loss: float = 0.0, comm: float = 1.0) -> None:
         self.pos = np.asarray(pos, dtype=float)[None]
         self.n = self.pos.shape[1]
         self.scenario = Scenario.model_validate(
@@ -46,26 +43,18 @@ class StaticSwarm:
             self.bb.declare(k, spec)
         self.messages: dict[str, np.ndarray] = {}
         self.layer.compose(self.bb, self.messages, 1, self.n)
-        self.pairs = pairwise(self.pos, np.zeros((1, self.n)))
         z = np.zeros(self.n, dtype=bool)
         self.senses = Senses(z, z, z, np.full(self.n, np.nan))
         self.t = 0
         self.loss = loss
         self.comm = comm
-        self.sparse = sparse
 
     def step(self) -> None:
         self.t += 1
         seeds, world_of = np.zeros(1, np.uint64), np.zeros(self.n, dtype=np.intp)
-        radio: Radio
-        if self.sparse:
-            ones, zeros = np.ones(self.n), np.zeros(self.n)
-            radio = hear_pairs(find_neighbours(self.pos, self.comm, method="grid"), comm_range=self.comm,
-                               message_loss=self.loss, seeds=seeds, step=self.t, messages=self.messages,
-                               world_of=world_of, cos=ones, sin=zeros)
-        else:
-            radio = hear(self.pairs, comm_range=self.comm, message_loss=self.loss, seeds=seeds, step=self.t,
-                         messages=self.messages, world_of=world_of)
+        sin, cos = pmath.sincos(np.zeros(self.n))
+        radio = hear(find_neighbours(self.pos, self.comm), comm_range=self.comm, message_loss=self.loss,
+                     seeds=seeds, step=self.t, messages=self.messages, world_of=world_of, cos=cos, sin=sin)
         self.layer.update(self.bb, self.senses, radio, np.ones(self.n, dtype=bool))
         self.layer.compose(self.bb, self.messages, 1, self.n)
 
@@ -186,25 +175,37 @@ def test_gradient_converges_under_twenty_percent_message_loss() -> None:
     assert (values[:, h >= 0] > 0).mean() > 0.99  # connected robots almost never lose the field
 
 
-@pytest.mark.slow
-@settings(max_examples=40, deadline=None)
+def _plain_signals(swarm: StaticSwarm, heard: np.ndarray) -> dict[str, np.ndarray]:
+    """What the signal stage should write for ``g``, ``h`` and ``f``, from the (n, n) mask of who
+    heard whom and the messages of the step, over every pair."""
+    m, out = swarm.messages, {}
+    for g in swarm.layer.gradients:
+        sent = m[g.name][0][None, :]
+        usable = heard & (sent > 0) & (sent < g.max_hops)
+        least = np.where(usable, sent, g.max_hops).min(axis=1)
+        out[g.name] = np.where(least < g.max_hops, least + 1, 0)
+    out["g"][swarm.bb["puller"].astype(bool)] = 1
+    out["h"][(heard & (m["role"][0] == 1)[None, :]).any(axis=1)] = 1
+    out["f"] = swarm.bb["f"] | (heard & m["f"][0][None, :]).any(axis=1)
+    return out
+
+
+@settings(max_examples=25, deadline=None)
 @given(layouts, st.sampled_from([0.0, 0.3]), st.integers(0, 2**32 - 1))
-def test_the_pairs_path_gives_the_dense_paths_signals_step_by_step(layout, loss, seed) -> None:
+def test_the_signals_are_the_plain_all_pairs_computation_step_by_step(layout, loss, seed) -> None:
     pts, sources = layout
     pos = np.asarray(pts)
     rng = np.random.default_rng(seed)
-    dense, sparse = StaticSwarm(pos, loss=loss, max_hops=6), StaticSwarm(pos, loss=loss, max_hops=6, sparse=True)
-    roles = rng.integers(0, 2, len(pos)).astype(np.int8)
-    for swarm in (dense, sparse):
-        swarm.bb["puller"][sources] = True
-        swarm.bb["role"][:] = roles
-        swarm.bb["f"][sources[0]] = True
-        swarm.layer.compose(swarm.bb, swarm.messages, 1, swarm.n)
-    for t in range(12):
-        if t == 6:  # the sources go: both fade alike
-            for swarm in (dense, sparse):
-                swarm.bb["puller"][:] = False
-        dense.step()
-        sparse.step()
-        for key in dense.bb:
-            assert dense.bb[key].tobytes() == sparse.bb[key].tobytes(), (t, key)
+    swarm = StaticSwarm(pos, loss=loss, max_hops=6)
+    swarm.bb["puller"][sources] = True
+    swarm.bb["role"][:] = rng.integers(0, 2, len(pos)).astype(np.int8)
+    swarm.bb["f"][sources[0]] = True
+    swarm.layer.compose(swarm.bb, swarm.messages, 1, swarm.n)
+    for t in range(1, 13):
+        if t == 7:  # the sources go: the gradient fades
+            swarm.bb["puller"][:] = False
+        heard = all_pairs.heard(swarm.pos, swarm.comm, loss, np.zeros(1, np.uint64), t)
+        want = _plain_signals(swarm, heard)
+        swarm.step()
+        for key, values in want.items():
+            assert np.array_equal(swarm.bb[key], values.astype(swarm.bb[key].dtype)), (t, key)

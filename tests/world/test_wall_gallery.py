@@ -52,7 +52,7 @@ def _run(occlusion: bool) -> tuple[Simulation, list[int], np.ndarray, np.ndarray
 
     def count(s: Simulation) -> None:
         if s.last_ctx is not None:
-            heard = s.last_ctx.radio.heard.reshape(s.worlds, s.n, s.n)
+            heard = s.last_ctx.radio.to_dense("heard").reshape(s.worlds, s.n, s.n)
             pos = before[-1]
             across.append(int((heard & _crosses(pos[:, :, None, :], pos[:, None, :, :], a_, b_)).sum()))
         before.append(s.pos.copy())
