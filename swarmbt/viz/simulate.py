@@ -38,8 +38,8 @@ def start(
 def heard_links(sim: Simulation, w: int = 0) -> NDArray[np.intp]:
     """``(k, 2)`` robot pairs ``(i, j)``, ``i < j``, of world ``w`` where one heard the other at the
     last step taken: the links a message crossed (radio range, loss, faults and, where the world
-    has it, occlusion all applied), read from the step's radio (``sim.last_ctx.radio``), the same
-    way on the dense and the sparse path. Empty before the first step."""
+    has it, occlusion all applied), read from the step's radio's links (``sim.last_ctx.radio``).
+    Empty before the first step."""
     ctx = sim.last_ctx
     if ctx is None:
         return np.zeros((0, 2), dtype=np.intp)

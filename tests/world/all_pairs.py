@@ -40,7 +40,9 @@ def all_pairs(pos: np.ndarray, heading: np.ndarray | None = None) -> AllPairs:
     c, s = cos[:, :, None], sin[:, :, None]
     rel_x = c * dx + s * dy
     rel_y = c * dy - s * dx
-    return AllPairs(dx, dy, dist, rel_x, rel_y, pmath.atan2(rel_y, rel_x))
+    with np.errstate(all="ignore"):  # a robot's own and coincident pairs: atan2(0, 0)
+        bearing = pmath.atan2(rel_y, rel_x)
+    return AllPairs(dx, dy, dist, rel_x, rel_y, bearing)
 
 
 def not_self(worlds: int, n: int) -> np.ndarray:
