@@ -24,8 +24,8 @@ from typing import Annotated, Any
 import typer
 from typer.core import TyperGroup
 
-from swarmbt import __version__
 from swarmbt.errors import MissingExtraError, ResultsError, ScenarioError, SwarmBTError
+from swarmbt.version import __version__
 
 from . import behaviors, bench, experiments, output, pictures, run, scenario, trace, trees, view
 from .options import DEBUG_KEY, DebugOpt, FlagError

@@ -13,6 +13,7 @@ import typer
 from rich.table import Table
 from rich.text import Text
 
+from swarmbt import allocator
 from swarmbt import bench as measure
 from swarmbt.sim import MAX_BATCH
 
@@ -196,9 +197,13 @@ def bench(
     a few minutes; `--quick` rougher figures in less. The contract keys keep their names whatever
     `--worlds`, `--robots`, `--crowd` or `--scale` say; `sizes` in the JSON records what was measured.
 
+    The large worlds are measured with the C allocator keeping freed memory for the next step
+    (as `swarmbt run` runs them); SWARMBT_KEEP_FREED_MEMORY=0 measures them without.
+
     Example: `swarmbt bench --json > bench.json`
     """
     settings = _settings(quick, worlds, robots, crowd, scale)
+    allocator.for_large_worlds(max(settings.robots, settings.crowd, *settings.scale))
     if as_json:
         output.print_json(measure.run_all(quick, settings=settings))
         return

@@ -22,6 +22,7 @@ from rich.measure import Measurement
 from rich.table import Table
 from rich.text import Text
 
+from swarmbt import allocator
 from swarmbt.errors import Location, ScenarioError
 from swarmbt.results import RunReport
 from swarmbt.scenario.loader import LoadedScenario
@@ -131,6 +132,9 @@ def run(
     --json). Ctrl-C or SIGTERM stops the run: the worlds that had finished are shown (with --json,
     in the usual document marked "interrupted": true) and the exit code is 130.
 
+    Worlds of more than 250 robots run with the C allocator keeping freed memory for the next
+    step (fewer page faults, the same results); SWARMBT_KEEP_FREED_MEMORY=0 leaves it alone.
+
     Example: `swarmbt run scenarios/adaptive.yaml --runs 10 --seed 0 --set world.food.distance=3`
     """
     # The handlers go in first, so that a signal even while the scenario loads ends in a valid
@@ -146,6 +150,8 @@ def run(
     with stop_on_signals() as stop:
         loaded = load(scenario, overrides)
         from swarmbt.sim import RunInterrupted, run_scenario
+
+        allocator.for_large_worlds(loaded.model.swarm.robots)
 
         check_seeds(loaded.model.seed if seed is None else seed, runs, given=seed is not None)
         cap = steps if steps is not None else loaded.model.steps

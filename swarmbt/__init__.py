@@ -12,7 +12,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.2.0"
+from swarmbt.version import __version__
+
 """The release: CHANGELOG.md says what each one brought (pyproject.toml reads it from here)."""
 
 _API = ("load", "open_results", "run", "series", "trace")

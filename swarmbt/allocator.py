@@ -15,6 +15,12 @@ back below it between steps.
 
 Only glibc has these settings; elsewhere (and where the ``MALLOC_*`` environment variables already
 say otherwise) nothing is changed.
+
+**Opt-in.** They are the process's, not one simulation's, so no library call applies them
+(``Simulation`` and ``swarmbt.run`` leave a notebook's allocator as it was). The command line
+does, through :func:`for_large_worlds`: ``swarmbt run``, ``sweep``, ``reproduce`` and ``bench`` when
+their largest world has more than :data:`LARGE_WORLD` robots, unless ``SWARMBT_KEEP_FREED_MEMORY=0``.
+A program of one's own may call :func:`keep_freed_memory` itself.
 """
 
 from __future__ import annotations
@@ -32,6 +38,11 @@ SETTINGS = ((_M_MMAP_THRESHOLD, 32 << 20), (_M_TRIM_THRESHOLD, 1 << 30), (_M_TOP
 memory kept at its top, and the heap grown 64 MiB at a time."""
 
 _applied: bool | None = None
+
+LARGE_WORLD = 250
+"""Worlds of more robots than this are where the settings measured a gain (above)."""
+SWITCH = "SWARMBT_KEEP_FREED_MEMORY"
+"""Environment variable: ``0`` keeps the command line from applying the settings."""
 
 
 def keep_freed_memory() -> bool:
@@ -56,4 +67,15 @@ def keep_freed_memory() -> bool:
     return _applied
 
 
-__all__ = ["SETTINGS", "keep_freed_memory"]
+def for_large_worlds(robots: int) -> bool:
+    """:func:`keep_freed_memory` when a world of ``robots`` robots is large (more than
+    :data:`LARGE_WORLD`) and :data:`SWITCH` is not ``0``; whether the settings are in force.
+
+    For the command line, once it knows the size of the worlds it will run.
+    """
+    if robots <= LARGE_WORLD or os.environ.get(SWITCH, "").strip() == "0":
+        return bool(_applied)
+    return keep_freed_memory()
+
+
+__all__ = ["LARGE_WORLD", "SETTINGS", "SWITCH", "for_large_worlds", "keep_freed_memory"]

@@ -649,7 +649,7 @@ def run_all(
     occlusion = occlusion_step(s.scale[0], s.occlusion[0], steps=s.occlusion[1], folder=folder,
                                library_dir=library_dir)
     count.done()
-    from swarmbt import __version__
+    from swarmbt.version import __version__
 
     return {
         "swarmbt": __version__,

@@ -45,8 +45,8 @@ def _collect() -> dict[str, Any]:
     import numpy
     import pymunk
 
-    from swarmbt import __version__
     from swarmbt.model_version import MODEL_VERSION
+    from swarmbt.version import __version__
 
     module = _numpy_dispatch()
     features: Mapping[str, bool] = getattr(module, "__cpu_features__", None) or {}

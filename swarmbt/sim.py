@@ -17,7 +17,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath
-from swarmbt.allocator import keep_freed_memory
 from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses, TickContext
 from swarmbt.bt.node import WorldInfo
 from swarmbt.bt.runner import EXECUTORS
@@ -199,8 +198,6 @@ class Simulation:
         self.near_range = 3.5 * scenario.swarm.body_radius + 2.0 * scenario.swarm.max_speed
         self.sparse = neighbours == "sparse" or (neighbours == "auto" and self.n > DENSE_UP_TO)
         """Whether this batch lists the pairs in range rather than pairing every robot with every other."""
-        if self.sparse:
-            keep_freed_memory()  # a large world's arrays, made and freed every step, fault no pages
         self.last_ctx: TickContext | None = None
         self._full_senses: Senses | None = None
         self._full_radio: Radio | None = None

@@ -1,5 +1,6 @@
 """The allocator settings for large worlds: applied once where glibc has them, left alone where the
-environment chose its own, and never a change to a result."""
+environment chose its own, never by a library call (only the command line opts in, for large
+worlds), and never a change to a result."""
 
 from __future__ import annotations
 
@@ -78,3 +79,40 @@ def test_a_tunable_in_the_environment_leaves_the_allocator_alone(monkeypatch: py
     monkeypatch.setenv("MALLOC_ARENA_MAX", "2")
     assert allocator.keep_freed_memory() is False
     assert libc.calls == []
+
+
+def _fresh_allocator(monkeypatch: pytest.MonkeyPatch) -> _FakeLibc:
+    libc = _FakeLibc(True)
+    monkeypatch.setattr(allocator.ctypes, "CDLL", libc)
+    monkeypatch.setattr(allocator, "_applied", None)
+    for name in [k for k in os.environ if k.startswith("MALLOC_")]:
+        monkeypatch.delenv(name)
+    monkeypatch.delenv(allocator.SWITCH, raising=False)
+    return libc
+
+
+@pytest.mark.slow  # builds a world of 251 robots
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the settings are tried on Linux only")
+def test_a_simulation_of_a_large_world_leaves_the_allocator_alone(monkeypatch: pytest.MonkeyPatch) -> None:
+    from swarmbt.scenario.loader import load_scenario
+    from swarmbt.sim import Simulation
+
+    libc = _fresh_allocator(monkeypatch)
+    robots = allocator.LARGE_WORLD + 1
+    loaded = load_scenario("scenarios/gradient.yaml", [f"swarm.robots={robots}"])
+    sim = Simulation(loaded.model, loaded.trees, [0], steps=1)  # where the settings used to be applied
+    assert sim.n == robots
+    assert libc.calls == [] and allocator._applied is None
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the settings are tried on Linux only")
+def test_the_command_line_opts_in_for_large_worlds_unless_switched_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    libc = _fresh_allocator(monkeypatch)
+    assert allocator.for_large_worlds(allocator.LARGE_WORLD) is False
+    assert libc.calls == [], "a world of LARGE_WORLD robots is not large"
+    monkeypatch.setenv(allocator.SWITCH, "0")
+    assert allocator.for_large_worlds(10_000) is False
+    assert libc.calls == []
+    monkeypatch.delenv(allocator.SWITCH)
+    assert allocator.for_large_worlds(allocator.LARGE_WORLD + 1) is True
+    assert libc.calls == list(allocator.SETTINGS)

@@ -42,8 +42,8 @@ from numpy.typing import NDArray
 
 from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows, write_rows
+from swarmbt.bt.leaves import NodeStatusError, instantiate_leaves, merge_blackboard_keys
 from swarmbt.bt.node import Node, WorldInfo
-from swarmbt.bt.runner import NodeStatusError, instantiate_leaves, merge_blackboard_keys
 from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, children_of, iter_nodes
 
 # the status codes as plain ints, for the lookup tables and bytes.translate below

@@ -24,7 +24,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -32,7 +32,9 @@ from numpy.typing import NDArray
 from swarmbt import rng
 from swarmbt.errors import RegistryError
 from swarmbt.neighbourhood import Heard, Neighbourhood
-from swarmbt.scenario.model import SwarmSpec
+
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import SwarmSpec
 
 IndexArray = NDArray[np.intp]
 

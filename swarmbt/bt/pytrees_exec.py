@@ -40,8 +40,8 @@ from py_trees.common import OneShotPolicy, ParallelPolicy, Status
 
 from swarmbt.bt import status as st
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext
+from swarmbt.bt.leaves import NodeStatusError, instantiate_leaves, merge_blackboard_keys
 from swarmbt.bt.node import Node, WorldInfo
-from swarmbt.bt.runner import NodeStatusError, instantiate_leaves, merge_blackboard_keys
 from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, iter_nodes
 
 _SIMPLE: dict[str, type[py_trees.decorators.Decorator]] = {

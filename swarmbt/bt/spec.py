@@ -60,7 +60,7 @@ from typing import Any, Literal
 from pydantic import ValidationError
 
 from swarmbt.bt.node import REGISTRY, Node, NodeParams, Registry, WorldInfo
-from swarmbt.errors import ScenarioError, did_you_mean, format_key_path
+from swarmbt.errors import ScenarioError, ScenarioErrors, combine, did_you_mean, format_key_path
 
 KeyPath = tuple[str | int, ...]
 
@@ -547,8 +547,6 @@ class _Parser:
     def moved(self, exc: ScenarioError) -> ScenarioError:
         """``exc`` moved to where the user set the value it complains about, if it is one (each of
         several errors on its own)."""
-        from swarmbt.scenario.explain import ScenarioErrors, combine
-
         if isinstance(exc, ScenarioErrors):
             return combine([self.moved(e) for e in exc.errors])
         error_path = tuple(exc.path)
@@ -697,8 +695,6 @@ class _Parser:
     def children(self, raw: list[Any], path: KeyPath, chain: tuple[str, ...]) -> tuple[TreeSpec, ...]:
         """Every child parsed; the errors of all of them reported together, so a tree with a bad
         parameter in three nodes is fixed in one pass, not three."""
-        from swarmbt.scenario.explain import combine
-
         out: list[TreeSpec] = []
         errors: list[ScenarioError] = []
         for i, child in enumerate(raw):

@@ -455,7 +455,7 @@ class ResultsStore:
             c.execute("PRAGMA journal_mode = WAL")
         c.execute("PRAGMA synchronous = FULL")
         if not tables:
-            from swarmbt import __version__
+            from swarmbt.version import __version__
 
             # One script, one transaction: another process never sees tables without the meta rows.
             c.executescript(

@@ -68,7 +68,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt import __version__
 from swarmbt.errors import ScenarioWarning, SwarmBTError
 from swarmbt.provenance import provenance
 from swarmbt.results import RunResult
@@ -76,6 +75,7 @@ from swarmbt.scenario.model import Scenario
 from swarmbt.scenario.yamlsafe import PositionMap
 from swarmbt.sim import MAX_BATCH
 from swarmbt.timeseries import SeriesRecorder
+from swarmbt.version import __version__
 from swarmbt.world.food import plain_food
 
 from .sweepfile import Sweep

@@ -20,52 +20,11 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from swarmbt.errors import MAX_REPORTED as MAX_REPORTED  # re-exported: these were defined here
 from swarmbt.errors import KeyPath, Location, ScenarioError, did_you_mean
+from swarmbt.errors import ScenarioErrors as ScenarioErrors
+from swarmbt.errors import combine as combine
 from swarmbt.scenario.yamlsafe import PositionMap, describe_kind
-
-MAX_REPORTED = 10
-"""At most this many errors are listed for one file; the rest are counted."""
-
-
-@dataclass
-class ScenarioErrors(ScenarioError):
-    """Several independent errors in one file, reported together so they can be fixed in one pass.
-
-    ``message``, ``path`` and ``location`` are the first error's, so code that looks at a single
-    error still works; ``str()`` lists every error on its own line.
-    """
-
-    errors: tuple[ScenarioError, ...] = ()
-    omitted: int = 0
-
-    def __str__(self) -> str:
-        lines = [str(e) for e in self.errors]
-        if self.omitted:
-            lines.append(f"... and {self.omitted} more errors")
-        return "\n".join(lines)
-
-
-def combine(errors: Sequence[ScenarioError]) -> ScenarioError:
-    """One error as itself; several as a :class:`ScenarioErrors` (the first ``MAX_REPORTED``), each
-    error once however often it was found."""
-    if not errors:
-        raise ValueError("combine() needs at least one error")
-    flat: list[ScenarioError] = []
-    seen: set[tuple[Any, ...]] = set()
-    for e in errors:
-        for one in e.errors if isinstance(e, ScenarioErrors) else [e]:
-            key = (one.path, one.message, one.hint, str(one.location.render()))
-            if key not in seen:  # a tree parsed for two phases reports its mistake once
-                seen.add(key)
-                flat.append(one)
-    if len(flat) == 1:
-        return flat[0]
-    shown = tuple(flat[:MAX_REPORTED])
-    first = shown[0]
-    return ScenarioErrors(
-        first.message, first.path, first.location, first.hint, errors=shown, omitted=len(flat) - len(shown)
-    )
-
 
 # -- walking the data and the model alongside a pydantic location ----------------------------------
 

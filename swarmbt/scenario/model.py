@@ -15,6 +15,10 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from swarmbt.fault_modes import FAULT_MODES as FAULT_MODES  # re-exported: these were defined here
+from swarmbt.fault_modes import LINK_FAULTS as LINK_FAULTS
+from swarmbt.fault_modes import ROBOT_FAULTS as ROBOT_FAULTS
+
 _CONFIG = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 PositiveFloat = Annotated[float, Field(gt=0)]
@@ -495,16 +499,6 @@ class StopSpec(_Model):
         # not `in (None, False)`: 0 == False, and after_found: 0 is a rule
         return [k for k in names if getattr(self, k) is not None and getattr(self, k) is not False]
 
-
-ROBOT_FAULTS = ("complete", "motor", "radio", "sensors")
-"""Fault modes that strike chosen robots: ``complete`` (stops, goes silent, still occupies space),
-``motor`` (stops moving; senses, decides and talks), ``radio`` (neither sends nor hears),
-``sensors`` (its proximity senses read nothing)."""
-LINK_FAULTS = ("message_loss", "noise")
-"""Fault modes that strike every link of a world over a window: ``message_loss`` (each message lost
-with probability ``p``, on top of ``swarm.message_loss``) and ``noise`` (Gaussian errors of the
-range and bearing of every message heard)."""
-FAULT_MODES = ROBOT_FAULTS + LINK_FAULTS
 
 _WHO = ("fraction", "role", "robots")
 _WHEN = ("at", "hazard", "from", "until")

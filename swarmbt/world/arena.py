@@ -28,14 +28,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from swarmbt import pmath
-from swarmbt.scenario.model import WorldSpec
 from swarmbt.world.physics import WALL_THICKNESS  # a polygon's edges are as thick as the ring
+
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import WorldSpec
 
 F64 = NDArray[np.float64]
 _EMPTY_F: F64 = np.zeros(0)

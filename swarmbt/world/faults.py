@@ -32,13 +32,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import rng
-from swarmbt.scenario.model import ROBOT_FAULTS, FaultSpec, Scenario
+from swarmbt.fault_modes import ROBOT_FAULTS
+
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import FaultSpec, Scenario
 
 Mask = NDArray[np.bool_]
 

@@ -20,10 +20,14 @@ scenarios with one endless source are what they were before sources could run ou
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt.scenario.model import Scenario
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import Scenario
+
 
 
 def plain_food(scenario: Scenario) -> bool:

@@ -10,13 +10,17 @@ so a world's start is still its own.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath, rng
 from swarmbt.errors import ScenarioError
-from swarmbt.scenario.model import Scenario
 from swarmbt.world.arena import FREE, blocked_by, capsules_of
+
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import Scenario
 
 _FOOD = rng.stream_id("layout/food")
 _ROTATE = rng.stream_id("layout/rotate")

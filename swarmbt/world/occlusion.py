@@ -48,12 +48,15 @@ which the tests check. Measurements and the alternatives (a k-d tree, pymunk's s
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt.scenario.model import ArenaSpec, WorldSpec
 from swarmbt.world.neighbours import Neighbours, from_mask
+
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import ArenaSpec, WorldSpec
 
 F64 = NDArray[np.float64]
 IntArray = NDArray[np.intp]

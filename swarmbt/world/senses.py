@@ -9,14 +9,18 @@ straight ahead (for a wall or an obstacle: the direction to its nearest point).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath
 from swarmbt.bt.context import Senses
-from swarmbt.scenario.model import Scenario
 from swarmbt.world.arena import Contacts
 from swarmbt.world.geometry import NearPairs
+
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import Scenario
 
 OBSTACLE_GAP = 1.0  # body radii of free space that still counts as "obstacle ahead"
 OBSTACLE_CONE = np.pi / 4  # half-angle of the forward sensing cone

@@ -48,7 +48,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -56,8 +56,10 @@ from numpy.typing import NDArray
 from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses
 from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.neighbourhood import Heard
-from swarmbt.scenario.model import Scenario
 from swarmbt.world.radio import SparseRadio
+
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import Scenario
 
 BASE_PREDICATES = ("at_nest", "at_food", "carrying", "puller")
 
