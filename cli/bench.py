@@ -59,17 +59,31 @@ ScaleOpt = Annotated[
     typer.Option("--scale", help="Robots of the two one-world scale figures (the 1x1000 and 1x10000 keys).", min=3),
 ]
 
+LargeOpt = Annotated[
+    bool,
+    typer.Option(
+        "--large",
+        help=f"Also one world of {measure.LARGE_ROBOTS:,} robots (the 1x100000 key) for each tree, timed "
+        "after 300 untimed steps: several minutes more.",
+    ),
+]
+
 EXECUTOR_TARGETS = {"1x20": 15.0, "100x20": 200.0}
 WORLD_STEP_TARGET = 2.0  # whole step / pymunk floor at 100 × 20
 SCALE_RATIO_TARGET = 4.0  # whole step / pymunk floor at 1 × 1000, each tree
 SCALE_RATE_TARGET = 10.0  # steps per second at 1 × 10000, each tree
 SCALE_MEMORY_TARGET = 2048.0  # MiB at 1 × 10000
+LARGE_RATE_TARGET = 3.0  # steps per second at 1 × 100000 (--large), each tree
+LARGE_MEMORY_TARGET = 8192.0  # MiB at 1 × 100000
 OCCLUSION_TARGET = 2.0  # step with swarm.occlusion over the step without, 1 × 1000 among 100 walls
 
 
-def _settings(quick: bool, worlds: int, robots: int, crowd: int, scale: tuple[int, int]) -> measure.Settings:
+def _settings(
+    quick: bool, worlds: int, robots: int, crowd: int, scale: tuple[int, int], large: bool = False
+) -> measure.Settings:
     base = measure.QUICK if quick else measure.FULL
-    return dataclasses.replace(base, worlds=worlds, robots=robots, crowd=crowd, scale=scale)
+    return dataclasses.replace(base, worlds=worlds, robots=robots, crowd=crowd, scale=scale,
+                               large=measure.LARGE_ROBOTS if large else 0)
 
 
 def _size(doc: dict[str, Any], label: str) -> str:
@@ -172,6 +186,15 @@ def _summary(doc: dict[str, Any]) -> Table:
     peak = big["peak_rss_mb"]
     table.add_row("scale 1x10000: peak MiB", "—" if peak is None else f"{peak:.0f}", f"≤ {SCALE_MEMORY_TARGET:.0f}",
                   _verdict(peak, SCALE_MEMORY_TARGET, at_most=True))
+    huge = doc["scale"].get(measure.LARGE_KEY)
+    if huge is not None:
+        for tree in measure.SCALE_TREES:
+            rate = huge[tree]["steps_per_s"]
+            table.add_row(f"scale {measure.LARGE_KEY} {tree}: steps/s", f"{rate:.1f}", f"≥ {LARGE_RATE_TARGET:.0f}",
+                          _verdict(rate, LARGE_RATE_TARGET))
+        peak = huge["peak_rss_mb"]
+        table.add_row(f"scale {measure.LARGE_KEY}: peak MiB", "—" if peak is None else f"{peak:.0f}",
+                      f"≤ {LARGE_MEMORY_TARGET:.0f}", _verdict(peak, LARGE_MEMORY_TARGET, at_most=True))
     return table
 
 
@@ -182,6 +205,7 @@ def bench(
     robots: RobotsOpt = 20,
     crowd: CrowdOpt = 1000,
     scale: ScaleOpt = (1000, 10000),
+    large: LargeOpt = False,
     debug: DebugOpt = False,
 ) -> None:
     """Measure this machine: world steps, and the paper's trees on both executors.
@@ -195,10 +219,12 @@ def bench(
     `executor_speedup_100x20` are total py_trees time over total batched time. The full run takes
     a few minutes; `--quick` rougher figures in less. The contract keys keep their names whatever
     `--worlds`, `--robots`, `--crowd` or `--scale` say; `sizes` in the JSON records what was measured.
+    `--large` adds one world of 100,000 robots for each tree (`scale` key `1x100000`): steps a
+    second after 300 untimed steps (past the start cluster), and the peak resident memory.
 
     Example: `swarmbt bench --json > bench.json`
     """
-    settings = _settings(quick, worlds, robots, crowd, scale)
+    settings = _settings(quick, worlds, robots, crowd, scale, large)
     if as_json:
         output.print_json(measure.run_all(quick, settings=settings))
         return

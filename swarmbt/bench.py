@@ -19,7 +19,10 @@ Three families of figures:
 * **scale** -- one world of 1,000 and one of 10,000 robots running the paper's gradient and
   sweeper trees (:func:`scale_case`): the whole step, pymunk's own step for the same bodies, and
   the peak memory, each size and tree measured in a fresh process of its own so that the peak is
-  that world's.
+  that world's. With ``--large`` (:attr:`Settings.large`) also one world of 100,000 robots
+  (``scale`` key ``1x100000``), timed after a few hundred untimed steps (the start cluster spread
+  out, the roles settled; a ``scatter`` start would cost more than the run: its placement checks
+  each robot against every one placed before it).
 
 :func:`run_all` gathers both into the one JSON document that ``swarmbt bench --json`` prints and
 ``benchmarks/run_bench.py`` keeps; :class:`Settings` says how much is measured (:data:`FULL`,
@@ -50,7 +53,7 @@ from swarmbt.bt.runner import ExecutorKind, TreeRunner, build_runner
 from swarmbt.errors import SwarmBTError
 from swarmbt.scenario.checks import LIBRARY_DIR
 from swarmbt.scenario.loader import LoadedScenario, load_scenario
-from swarmbt.scenario.model import Scenario
+from swarmbt.scenario.model import MAX_ROBOTS, Scenario
 from swarmbt.sim import Simulation
 
 BenchProgress = Callable[[int, int, str], None]
@@ -420,8 +423,11 @@ def scale_step(
     library_dir: Path | None = LIBRARY_DIR,
 ) -> dict[str, Any]:
     """Mean milliseconds per whole step of one world of scenario ``name`` at ``robots`` robots
-    (:func:`scaled`), next to pymunk's own step for its bodies in the same steps; and the peak
-    resident memory of this process so far, in MiB (``None`` where the platform does not say)."""
+    (:func:`scaled`) after ``warmup`` untimed steps, next to pymunk's own step for its bodies in
+    the same steps; and the peak resident memory of this process so far, in MiB (``None`` where
+    the platform does not say). The warm-up compiles the kernels and makes the first steps'
+    allocations; a few hundred steps also carry the world past its start (every robot a walker
+    in the cluster), which the large case needs (:attr:`Settings.large_steps`)."""
     folder = scenarios_dir() if folder is None else folder
     comm_range = load_scenario(folder / f"{name}.yaml", [], library_dir=library_dir).model.swarm.comm_range
     loaded = load_scenario(folder / f"{name}.yaml", scaled(robots, comm_range), library_dir=library_dir)
@@ -441,6 +447,7 @@ def scale_step(
         "floor_ms": 1e3 * sim.physics.floor_seconds / steps,
         "cpu_step_ms": 1e3 * cpu / steps,
         "steps_per_s": steps / total,
+        "warmup": warmup,
         "peak_rss_mb": _peak_rss_mb(),
     }
 
@@ -479,8 +486,9 @@ def scale_case(
 ) -> dict[str, Any]:
     """:func:`scale_step` for each tree of :data:`SCALE_TREES`, each in a fresh process (so that
     its memory peak is its own world's, not what the benchmarks before it left behind); the
-    case's ``peak_rss_mb`` is the larger of the two."""
-    out: dict[str, Any] = {"robots": robots}
+    case's ``peak_rss_mb`` is the larger of the two (the process's resident peak: Linux's
+    ``VmHWM``, else ``getrusage`` ``ru_maxrss``; see :func:`_peak_rss_mb`)."""
+    out: dict[str, Any] = {"robots": robots, "warmup": warmup}
     peaks = []
     spawn = multiprocessing.get_context("spawn")
     for name in SCALE_TREES:
@@ -593,7 +601,14 @@ class Settings:
     scale_steps: tuple[int, int] = (50, 10)  # timed steps of each
     obstacles: int = 50  # obstacle segments of ``world_step_ratio_obstacles_100x20``
     occlusion: tuple[int, int] = (100, 30)  # (segments, timed steps) of the occlusion figure (robots: scale[0])
+    large: int = 0  # robots of the opt-in large world (``scale`` key ``1x100000``); 0: not measured
+    large_steps: tuple[int, int] = (300, 10)  # (untimed warm-up, timed) steps of the large world
 
+
+LARGE_KEY = "1x100000"
+"""The ``scale`` key of the opt-in large world (``swarmbt bench --large``), whatever its size."""
+LARGE_ROBOTS = MAX_ROBOTS
+"""Robots of the large world: the most one world may hold (``swarm.robots``)."""
 
 FULL = Settings()
 QUICK = Settings(world_steps=20, checkpoints=(50, 150), ticks_small=(50, 10), ticks_large=(10, 1), scale_steps=(10, 3),
@@ -621,7 +636,8 @@ def run_all(
     s = settings if settings is not None else (QUICK if quick else FULL)
     cases = paper_tree_cases(folder, robots=s.robots, library_dir=library_dir)
     world_sizes = {"1x20": (1, s.robots), "100x20": (s.worlds, s.robots), "1x1000": (1, s.crowd)}
-    count = _Count(progress, 2 * len(cases) * len(set(s.checkpoints)) + len(world_sizes) + 2 + len(s.scale))
+    count = _Count(progress, 2 * len(cases) * len(set(s.checkpoints)) + len(world_sizes) + 2 + len(s.scale)
+                   + (1 if s.large else 0))
     small = executor_batch(
         cases, 1, checkpoints=s.checkpoints, ticks_batched=s.ticks_small[0], ticks_py_trees=s.ticks_small[1],
         on_tree=lambda case: count.now(f"executors 1 × {s.robots}: {case.tree}"), on_checkpoint=count.done,
@@ -645,6 +661,11 @@ def run_all(
         count.now(f"scale: one world of {robots} robots")
         scale[label] = scale_case(robots, steps=n, folder=folder, library_dir=library_dir)
         count.done()
+    if s.large:
+        count.now(f"scale: one world of {s.large} robots, timed after {s.large_steps[0]} steps")
+        scale[LARGE_KEY] = scale_case(s.large, steps=s.large_steps[1], warmup=s.large_steps[0], folder=folder,
+                                      library_dir=library_dir)
+        count.done()
     count.now(f"occlusion: one world of {s.scale[0]} robots, {s.occlusion[0]} walls")
     occlusion = occlusion_step(s.scale[0], s.occlusion[0], steps=s.occlusion[1], folder=folder,
                                library_dir=library_dir)
@@ -660,7 +681,8 @@ def run_all(
             "1x20": {"worlds": 1, "robots": s.robots},
             "100x20": {"worlds": s.worlds, "robots": s.robots},
             "1x1000": {"worlds": 1, "robots": s.crowd},
-            "scale": {"1x1000": {"worlds": 1, "robots": s.scale[0]}, "1x10000": {"worlds": 1, "robots": s.scale[1]}},
+            "scale": {"1x1000": {"worlds": 1, "robots": s.scale[0]}, "1x10000": {"worlds": 1, "robots": s.scale[1]},
+                      **({LARGE_KEY: {"worlds": 1, "robots": s.large}} if s.large else {})},
             "occlusion": {"worlds": 1, "robots": s.scale[0], "segments": s.occlusion[0]},
         },
         "executor_speedup_1x20": small["speedup"],

@@ -158,3 +158,29 @@ def test_large_worlds_space_their_start_cluster_by_the_radio_range() -> None:
     loaded = load_scenario(scenarios_dir() / "gradient.yaml", scaled(1000, shipped))
     assert loaded.model.swarm.start_spacing == pytest.approx(0.3 * shipped)
     assert loaded.model.swarm.robots == 1000
+
+
+def test_large_is_opt_in_and_asks_for_the_largest_world() -> None:
+    from swarmbt.bench import LARGE_ROBOTS
+    from swarmbt.cli.bench import _settings
+    from swarmbt.scenario.model import MAX_ROBOTS
+
+    assert LARGE_ROBOTS == MAX_ROBOTS == 100_000
+    assert _settings(False, 100, 20, 1000, (1000, 10000)).large == 0
+    assert _settings(True, 100, 20, 1000, (1000, 10000), large=True).large == LARGE_ROBOTS
+
+
+def test_the_large_world_loads_with_its_start_cluster_inside_the_arena() -> None:
+    from swarmbt.bench import LARGE_ROBOTS, SCALE_TREES, scaled, scenarios_dir
+    from swarmbt.scenario.loader import load_scenario
+
+    for tree in SCALE_TREES:
+        loaded = load_scenario(scenarios_dir() / f"{tree}.yaml", scaled(LARGE_ROBOTS, 1.5))
+        assert loaded.model.swarm.robots == LARGE_ROBOTS
+
+
+def test_a_scale_step_is_timed_after_its_warm_up() -> None:
+    from swarmbt.bench import scale_step
+
+    figures = scale_step("gradient", 30, steps=2, warmup=4)
+    assert figures["warmup"] == 4 and figures["steps"] == 2 and _positive(figures["steps_per_s"])

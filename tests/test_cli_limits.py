@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 TINY = Path(__file__).parent / "malformed" / "base" / "tiny.yaml"
 SEED_LIMIT = 2**48  # the scenario key 'seed' is below this
 STEPS_LIMIT = 10_000_000  # the scenario key 'steps' is at most this
-ROBOTS_LIMIT = 10_000  # the scenario key 'swarm.robots' is at most this
+ROBOTS_LIMIT = 100_000  # the scenario key 'swarm.robots' is at most this
 
 runner = CliRunner()
 

@@ -255,10 +255,15 @@ class StartSpec(_Model):
         return self
 
 
+MAX_ROBOTS = 100_000
+"""Most robots one world may hold: ``swarmbt bench --large`` steps a world of this size (a few
+steps a second, well under the memory of a laptop: docs/scaling.md)."""
+
+
 class SwarmSpec(_Model):
     """The robots: how many, their bodies, motors and radios, and where they start."""
 
-    robots: Annotated[int, Field(ge=1, le=10_000, description="robots per world")] = 20
+    robots: Annotated[int, Field(ge=1, le=MAX_ROBOTS, description="robots per world")] = 20
     comm_range: Annotated[float, Field(gt=0, le=1000, description="radio range, metres")] = 1.5
     body_radius: Annotated[float, Field(gt=0, le=10, description="body radius, metres")] = 0.035
     max_speed: Annotated[float, Field(gt=0, le=10, description="top forward speed, metres per step")] = 0.05
