@@ -15,6 +15,21 @@ Instead of ``grid``, ``grids`` lists several grids, each expanded on its own (a 
 one key only where another takes one value): the cells are the union of the grids' cells, a cell
 two grids share running once. ``grid: G`` is ``grids: [G]``.
 
+A grid may also hold ``per_scenario``: for some of the sweep's scenario files (named as in
+``scenarios``), dotted keys with one value each, applied to that scenario's cells of that grid
+only, after the grid's own values. A study whose sizes are grids gives each algorithm its own
+step cap and its own size-dependent keys so::
+
+    grids:
+      - swarm.robots: [50]
+        world.food.distance: [2.0, 3.0]
+        per_scenario:
+          gradient.yaml: {steps: 4000, stop.quiet_for: 500}
+          adaptive.yaml: {steps: 38000, signals.walker_gradient.gradient.max_hops: 13}
+
+A key a grid varies, ``extends``, or ``steps`` when the sweep sets its own, cannot also be set
+per scenario; a scenario file the sweep does not list is an error at its key path.
+
 Loading it does all the checking up front, before anything runs: the file's own format (pydantic,
 ``extra="forbid"``, located through :func:`~swarmbt.scenario.explain.explain_validation_error`),
 then every (scenario, grid point) *cell* is built exactly as ``swarmbt run --set`` would build it.
@@ -39,7 +54,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, ValidationError, model_validator
 
 from swarmbt.errors import KeyPath, Location, ScenarioError, ScenarioWarning
 from swarmbt.scenario import shipped
@@ -100,6 +115,20 @@ class SeriesSpec(BaseModel):
     )
 
 
+PER_SCENARIO = "per_scenario"
+"""The grid key whose value maps scenario files to the keys set for them in that grid's cells."""
+
+GridKey = Annotated[str, Field(pattern=_GRID_KEY)]
+GridValues = Annotated[list[Any], Field(min_length=1, max_length=10_000)]
+PerScenario = dict[Annotated[str, Field(min_length=1)], dict[GridKey, Any]]
+GridEntry = Annotated[
+    Annotated[GridValues, Tag("values")] | Annotated[PerScenario, Tag("per_scenario")],
+    Discriminator(lambda v: "per_scenario" if isinstance(v, dict) else "values"),
+]
+"""A grid key's entry: the values it takes (a list), or, for :data:`PER_SCENARIO`, a mapping."""
+Grid = dict[GridKey, GridEntry]
+
+
 class SweepFile(BaseModel):
     """The sweep file format (contract keys: name, scenarios, seeds, steps, grid)."""
 
@@ -119,17 +148,14 @@ class SweepFile(BaseModel):
     steps: Annotated[int, Field(ge=1, le=100_000_000)] | None = Field(
         default=None, description="step cap for every scenario (default: each scenario's own)"
     )
-    grid: dict[
-        Annotated[str, Field(pattern=_GRID_KEY)], Annotated[list[Any], Field(min_length=1, max_length=10_000)]
-    ] = Field(default_factory=dict, description="dotted scenario key -> the values it takes")
-    grids: (
-        Annotated[
-            list[dict[Annotated[str, Field(pattern=_GRID_KEY)], Annotated[list[Any], Field(min_length=1,
-                                                                                          max_length=10_000)]]],
-            Field(min_length=1, max_length=100),
-        ]
-        | None
-    ) = Field(default=None, description="several grids instead of one: the union of their cells")
+    grid: Grid = Field(
+        default_factory=dict,
+        description=f"dotted scenario key -> the values it takes; '{PER_SCENARIO}': scenario file -> "
+        "{dotted key: value} for that scenario's cells",
+    )
+    grids: Annotated[list[Grid], Field(min_length=1, max_length=100)] | None = Field(
+        default=None, description="several grids instead of one: the union of their cells"
+    )
 
     series: SeriesSpec | None = Field(
         default=None,
@@ -143,11 +169,23 @@ class SweepFile(BaseModel):
             raise ValueError("give grid or grids, not both")
         return self
 
-    def all_grids(self) -> list[tuple[KeyPath, dict[str, list[Any]]]]:
-        """Each grid with the key path it is written at: ``grid``, or ``grids[i]``."""
+    def _written_grids(self) -> list[tuple[KeyPath, Grid]]:
         if self.grids is None:
             return [(("grid",), self.grid)]
         return [(("grids", i), g) for i, g in enumerate(self.grids)]
+
+    def all_grids(self) -> list[tuple[KeyPath, dict[str, list[Any]]]]:
+        """Each grid's varied keys with the key path it is written at: ``grid``, or ``grids[i]``
+        (:data:`PER_SCENARIO` left out: :meth:`per_scenario`)."""
+        return [(at, {k: v for k, v in g.items() if isinstance(v, list)}) for at, g in self._written_grids()]
+
+    def per_scenario(self, at: KeyPath) -> dict[str, dict[str, Any]]:
+        """The grid at ``at``'s :data:`PER_SCENARIO` mapping (scenario file -> {dotted key: value})."""
+        for where, g in self._written_grids():
+            if where == at:
+                entry = g.get(PER_SCENARIO)
+                return entry if isinstance(entry, dict) else {}
+        return {}
 
     @property
     def seed_range(self) -> range:
@@ -157,9 +195,46 @@ class SweepFile(BaseModel):
 
 
 def _check_grid(spec: SweepFile, positions: PositionMap) -> None:
-    """Grid keys the grid may vary; values finite and each listed once (else two cells are one)."""
+    """Grid keys the grid may vary; values finite and each listed once (else two cells are one);
+    per-scenario keys of listed scenarios, set once."""
+    for at, written in spec._written_grids():
+        for key, entry in written.items():
+            if isinstance(entry, dict) and key != PER_SCENARIO:
+                raise locate(ScenarioError(f"'{key}' must list the values it takes, not a mapping (only "
+                                           f"'{PER_SCENARIO}' maps scenario files to keys)", (*at, key)),
+                             positions)
+            if key == PER_SCENARIO and not isinstance(entry, dict):
+                raise locate(ScenarioError(f"'{PER_SCENARIO}' maps scenario files to {{key: value}}, "
+                                           "got a list", (*at, key)), positions)
     for at, grid in spec.all_grids():
         _check_one_grid(spec, grid, at, positions)
+        _check_per_scenario(spec, grid, at, positions)
+
+
+def _check_per_scenario(spec: SweepFile, grid: dict[str, list[Any]], at: KeyPath, positions: PositionMap) -> None:
+    for scenario_file, settings in spec.per_scenario(at).items():
+        where: KeyPath = (*at, PER_SCENARIO, scenario_file)
+        if scenario_file not in spec.scenarios:
+            raise locate(
+                ScenarioError(f"'{scenario_file}' is not one of the sweep's scenarios "
+                              f"({', '.join(spec.scenarios)})", where),
+                positions,
+            )
+        for key, value in settings.items():
+            top = key.split(".")[0]
+            if top in FORBIDDEN_GRID_KEYS:
+                raise locate(ScenarioError(f"'{top}' cannot be set per scenario: it is resolved before the "
+                                           "grid applies", (*where, key)), positions)
+            if spec.steps is not None and top == "steps":
+                raise locate(ScenarioError("'steps' is set by the sweep's own 'steps' key; set it per scenario "
+                                           "or there, not both", (*where, key)), positions)
+            clash = [k for k in grid if k == key or k.startswith(key + ".") or key.startswith(k + ".")]
+            if clash:
+                raise locate(ScenarioError(f"'{key}' is varied by this grid ('{clash[0]}'): vary it or set it "
+                                           "per scenario, not both", (*where, key)), positions)
+            if not _finite(value):
+                raise locate(ScenarioError(f"values must be finite numbers, got {value!r}", (*where, key)),
+                             positions)
 
 
 def _check_one_grid(spec: SweepFile, grid: dict[str, list[Any]], at: KeyPath, positions: PositionMap) -> None:
@@ -240,6 +315,8 @@ class Cell:
     scenario_file: str
     grid: Mapping[str, Any]
     loaded: LoadedScenario
+    settings: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    """The grid's :data:`PER_SCENARIO` keys for this scenario (applied after ``grid``)."""
 
     @property
     def scenario(self) -> str:
@@ -267,11 +344,14 @@ class Cell:
         return int(self.loaded.model.steps)
 
     def describe(self) -> str:
-        """``gradient.yaml at world.food.distance=1.5`` for messages."""
-        if not self.grid:
-            return self.scenario_file
-        point = ", ".join(f"{k}={_show(v)}" for k, v in self.grid.items())
-        return f"{self.scenario_file} at {point}"
+        """``gradient.yaml at world.food.distance=1.5`` for messages (and ``with steps=4000`` for
+        its per-scenario keys)."""
+        text = self.scenario_file
+        if self.grid:
+            text += " at " + ", ".join(f"{k}={_show(v)}" for k, v in self.grid.items())
+        if self.settings:
+            text += " with " + ", ".join(f"{k}={_show(v)}" for k, v in self.settings.items())
+        return text
 
 
 @dataclass(frozen=True)
@@ -493,17 +573,24 @@ def _build_cell(
     pos = doc_positions.copy()
     top_level = [f.alias or n for n, f in Scenario.model_fields.items()]
     grid_locations: dict[KeyPath, Location] = {}
-    for key, value in grid.items():
-        value_index = _index_of(dict(spec.all_grids())[at][key], value)
-        key_loc = sweep_positions.find((*at, key), key=True) or Location()
-        value_loc = sweep_positions.find((*at, key, value_index)) or key_loc
+    settings = spec.per_scenario(at).get(scenario_file, {})
+    applied: list[tuple[str, Any, KeyPath, KeyPath]] = [
+        (key, value, (*at, key), (*at, key, _index_of(dict(spec.all_grids())[at][key], value)))
+        for key, value in grid.items()
+    ] + [
+        (key, value, (*at, PER_SCENARIO, scenario_file, key), (*at, PER_SCENARIO, scenario_file, key))
+        for key, value in settings.items()
+    ]
+    for key, value, key_at, value_at in applied:
+        key_loc = sweep_positions.find(key_at, key=True) or Location()
+        value_loc = sweep_positions.find(value_at) or key_loc
         try:
             key_path = set_value(data, pos, key.split("."), copy.deepcopy(value), source=f"grid {key}",
                                  top_level=top_level)
         except ScenarioError as exc:
             raise ScenarioError(
                 f"grid key '{key}' cannot be applied to {scenario_file}: {exc.message}",
-                (*at, key),
+                key_at,
                 key_loc,
                 exc.hint,
             ) from None
@@ -514,8 +601,8 @@ def _build_cell(
             warnings.simplefilter("ignore", ScenarioWarning)
             loaded = build_scenario(data, pos, path=scenario_path)
     except ScenarioError as exc:
-        raise _in_cell(exc, scenario_file, grid, grid_locations) from None
-    return Cell(index=index, scenario_file=scenario_file, grid=grid, loaded=loaded)
+        raise _in_cell(exc, scenario_file, {**grid, **settings}, grid_locations) from None
+    return Cell(index=index, scenario_file=scenario_file, grid=grid, loaded=loaded, settings=dict(settings))
 
 
 def _index_of(values: list[Any], value: Any) -> int:
