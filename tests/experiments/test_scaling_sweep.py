@@ -1,5 +1,6 @@
 """``scenarios/scaling-sweep.yaml``: six swarm sizes × the paper's three algorithms, each size with
-its food distances, arena, step cap and hop limits as the file's header says, and every cell loads."""
+its food distances, arena and hop limits, and each algorithm its own step cap and size-dependent
+keys (``per_scenario``), by the size rules of docs/scaling.md; and every cell loads."""
 
 from __future__ import annotations
 
@@ -16,11 +17,21 @@ SCALING = SCENARIOS / "scaling-sweep.yaml"
 SIZES = [20, 50, 100, 200, 500, 1000]
 FOOD_RADIUS = 0.1
 PAPER_MAX_HOPS = 40
+SPEED = 0.05  # m/step, the paper's top speed
 
 
 def turn(robots: int) -> float:
     """Steps a turn of the line takes with its pullers about robots/5 hops from the nest."""
     return 1000 + 1000 * robots / 5
+
+
+def up(value: float, unit: int) -> int:
+    return unit * math.ceil(value / unit - 1e-9)
+
+
+def field_radius(robots: int) -> float:
+    """F(N): the disc a settled gradient field of ``robots`` beacons covers, at a 1.5 m radio range."""
+    return 1.5 * math.sqrt(robots / 5)
 
 
 def spec() -> SweepFile:
@@ -43,8 +54,14 @@ def test_six_sizes_each_with_its_own_grid_for_the_three_algorithms() -> None:
         # every food disc inside the arena, the arena 1.47 × the line as in the paper's world
         (arena,) = grid["world.arena_radius"]
         assert arena == n / 4 and distances[-1] + FOOD_RADIUS <= arena
-        (cap,) = grid["steps"]
-        assert cap == 1000 * math.ceil(17 * turn(n) / turn(20))
+        assert "steps" not in grid
+        per = grid["per_scenario"]
+        assert isinstance(per, dict) and set(per) == set(s.scenarios)
+        assert per["gradient.yaml"] == {"steps": up(2500 * math.sqrt(n / 20), 500),
+                                        "stop.quiet_for": max(500, up(4 * field_radius(n) / SPEED, 100))}
+        assert per["sweeper.yaml"] == {"steps": up(13_000 * turn(n) / turn(20), 1000)}
+        assert per["adaptive.yaml"] == {"steps": up(17_000 * turn(n) / turn(20), 1000),
+                                        "signals.walker_gradient.gradient.max_hops": math.ceil(8 * math.sqrt(n / 20))}
         for signal in ("nest_gradient", "food_gradient"):
             (hops,) = grid.get(f"signals.{signal}.gradient.max_hops", [PAPER_MAX_HOPS])
             assert hops >= 2 * n / 5 and hops == max(PAPER_MAX_HOPS, n // 2)
@@ -55,9 +72,15 @@ def test_the_largest_grid_builds_into_worlds_of_a_thousand_robots() -> None:
     assert Counter(c.scenario for c in sweep.cells) == {"gradient": 11, "sweeper": 11, "adaptive": 11}
     for cell in sweep.cells:
         model = cell.loaded.model
-        assert model.swarm.robots == 1000 and model.world.arena_radius == 250.0 and model.steps == 684_000
+        assert model.swarm.robots == 1000 and model.world.arena_radius == 250.0
+        assert model.steps == {"gradient": 18_000, "sweeper": 523_000, "adaptive": 684_000}[cell.scenario]
         assert model.signals["nest_gradient"].gradient is not None
         assert model.signals["nest_gradient"].gradient.max_hops == 500
+        if cell.scenario == "gradient":
+            assert model.stop.quiet_for == 1700 and model.stop.after_found == 1000
+        if cell.scenario == "adaptive":
+            walker = model.signals["walker_gradient"].gradient
+            assert walker is not None and walker.max_hops == 57
     assert max(c.food_distance for c in sweep.cells) == 200.0
 
 
