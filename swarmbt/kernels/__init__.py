@@ -12,5 +12,19 @@ write and compile a kernel of one's own with the same rules.
 from __future__ import annotations
 
 from swarmbt.kernels._compile import ENV, MODE, compiled
+from swarmbt.kernels.clock import clock_force
+from swarmbt.kernels.search import neighbour_pairs
+from swarmbt.kernels.springs import pair_sums, spring_sums, spring_terms
+from swarmbt.kernels.steering import steer
 
-__all__ = ["ENV", "MODE", "compiled"]
+__all__ = [
+    "ENV",
+    "MODE",
+    "clock_force",
+    "compiled",
+    "neighbour_pairs",
+    "pair_sums",
+    "spring_sums",
+    "spring_terms",
+    "steer",
+]

@@ -65,7 +65,7 @@ def compiled(function: F) -> F:
     """
     import numba
 
-    return numba.jit(**JIT_OPTIONS)(function)  # type: ignore[no-any-return]
+    return numba.jit(**JIT_OPTIONS)(function)
 
 
 def choose(reference: F, twin: F) -> F:
