@@ -12,9 +12,11 @@ results the same on every CPU are stated once:
 * no transcendental calls from the compiler's math library (and so no SVML): angles use the
   compiled portable math, :mod:`swarmbt.kernels.pmath`, built from IEEE basic operations only.
 
-Compiled code is cached on disk (``cache=True``). Numba writes the cache beside the source and,
-where the install is read-only, in a user cache directory (``$NUMBA_CACHE_DIR`` if set, else under
-the user's cache home), so pool and Dask workers load a kernel instead of compiling it again.
+Compiled code is cached on disk (``cache=True``), so pool and Dask workers load a kernel instead of
+compiling it again. Numba writes the cache into ``$NUMBA_CACHE_DIR`` whenever that is set; else
+beside the source (the package's ``__pycache__``), and where that cannot be written (a read-only
+install) in the user's cache directory, ``$XDG_CACHE_HOME/numba`` (``~/.cache/numba`` by default).
+``tests/kernels/test_kernel_cache.py`` checks the fallback from a read-only copy of the package.
 
 ``SWARMBT_KERNELS=reference`` in the environment, read once at import, makes every public kernel
 its plain reference: for debugging (a breakpoint inside a kernel, a traceback into NumPy) and for
