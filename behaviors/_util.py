@@ -6,12 +6,12 @@ a node with all rows at once or one row at a time. Nodes read what a robot heard
 reductions give a row the same bits however it is batched, and cost time in proportion to the pairs
 heard rather than to robots squared. The helpers here work on those pairs too: :func:`steer_clear`
 looks only at the bodies a robot touches, :func:`spring` sums over the links it is given. The
-relative-neighbourhood test of ``line_spring`` has a module of its own, :mod:`._relative`.
+relative-neighbourhood test of ``line_spring`` is a kernel,
+:func:`swarmbt.kernels.relative.relative_neighbourhood`.
 """
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Iterable
 
 import numpy as np
@@ -201,49 +201,13 @@ def _steer_pairs(
     return np.asarray(heading, dtype=np.float64), np.where(spins, turn, 0)
 
 
-_SCRATCH = threading.local()
-
-
-def scratch(shape: tuple[int, ...], count: int, name: str, dtype: type[np.generic] = np.float64) -> list[np.ndarray]:
-    """``count`` scratch arrays of ``shape`` and ``dtype``, kept per thread under ``name``, each
-    starting on a 64-byte boundary (:func:`aligned_empty`).
-
-    Every caller writes what it reads, so the reuse changes no result; it saves the page faults of
-    fresh arrays of (rows × n) values, which cost as much as the arithmetic on them.
-    """
-    pool: dict[str, list[np.ndarray]] | None = getattr(_SCRATCH, "pool", None)
-    if pool is None:
-        pool = _SCRATCH.pool = {}
-    bufs = pool.get(name)
-    if bufs is None or bufs[0].shape != shape or len(bufs) != count or bufs[0].dtype != dtype:
-        bufs = pool[name] = [aligned_empty(shape, dtype) for _ in range(count)]
-    return bufs
-
-
-_ALIGN = 64  # bytes: a cache line, and the widest vector load
-
-
-def aligned_empty(shape: tuple[int, ...], dtype: type[np.generic] = np.float64) -> np.ndarray:
-    """``np.empty(shape, dtype)`` whose data starts on a 64-byte boundary.
-
-    Large NumPy arrays come from ``mmap`` with their data 16 bytes into a page, so every vector
-    load of a loop over them straddles two cache lines; over the relative search's arrays the
-    aligned ones are about 7 % quicker (measured, NumPy 2.4 on x86-64). Values are unaffected.
-    """
-    item = np.dtype(dtype)
-    nbytes = int(np.prod(shape, dtype=np.int64)) * item.itemsize
-    raw = np.empty(nbytes + _ALIGN, dtype=np.uint8)
-    start = -raw.ctypes.data % _ALIGN
-    return raw[start : start + nbytes].view(item).reshape(shape)
-
-
 def spring(
     ctx: TickContext, heard: Heard, links: NDArray[np.bool_], a: float, b: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Per robot, the sweeper's spring summed over the pairs of ``heard`` where ``links`` holds:
     the sums of k·rel_x and k·rel_y, k = a/r_c − b/r, r_c the radio range (F = a·r/r_c − b·r̂,
-    written as k·r). Sums in :meth:`Heard.sum`'s order, which is ``pmath.row_sums``' over the
-    world's senders. The terms are computed for the links only (a robot keeps a few of the pairs
+    written as k·r). Sums in :meth:`Heard.sum`'s order: each robot's terms one by one in sender
+    order, from +0.0. The terms are computed for the links only (a robot keeps a few of the pairs
     it heard)."""
     kept = heard.where(links)
     k = np.float64(a) / np.float64(ctx.hardware.comm_range) - np.float64(b) / kept.range

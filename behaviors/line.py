@@ -31,9 +31,9 @@ from pydantic import Field
 from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, TickContext, all_rows, read_rows
 from swarmbt.bt.node import Node, NodeParams, register
+from swarmbt.kernels.relative import relative_neighbourhood
 from swarmbt.neighbourhood import Heard
 
-from ._relative import relative_heard
 from ._util import spring
 
 _WHOLE = 0.875  # from this share of the rows ticked, compute every row and keep those asked for
@@ -90,7 +90,7 @@ class LineSpring(Node):
             links &= heard.range <= _kth_range(heard, links, p.nearest).take(heard.receiver)
         if p.relative:
             # j is blocked when some heard k is nearer than j both to the robot and to j
-            links = relative_heard(heard, links, blockers)
+            links = relative_neighbourhood(heard.indptr, heard.range, heard.rel_x, heard.rel_y, links, blockers)
         fx, fy = spring(ctx, heard, links, p.a, p.b)
         if asked is not idx:
             fx, fy = fx.take(asked), fy.take(asked)

@@ -25,21 +25,16 @@ A node that follows a gradient, written on it (``hood`` is the step's :class:`Ne
     found = pair >= 0
     bearing = heard.pick(pair, heard.bearing)       # toward the chosen sender, NaN where none
 
-**The same numbers as the dense radio.** Ranges, offsets and bearings are the dense arrays' own
-arithmetic (:mod:`swarmbt.world.neighbours`), and every reduction is defined to give, bit for bit,
-what the built-in nodes compute from (rows, n) matrices:
+**One order, defined on the pairs.** A receiver's pairs are in ascending sender row, and every
+reduction is defined in that order (:mod:`swarmbt.kernels.reductions`, which computes them):
 
 * ties: :meth:`~Heard.least_nonzero` takes the least value above zero, then the nearest sender
   holding it, then the lowest sender id -- ``follow_gradient``'s choice; :meth:`~Heard.nearest`
-  the nearest sender, then the lowest id (an ``argmin`` over a row);
-* sums: :meth:`~Heard.sum` adds a receiver's terms in :func:`swarmbt.pmath.row_sums`' fixed order
-  over the n senders of its world, unheard senders counting as 0.0. That order is not sequential:
-  below 8 senders one by one; up to 128 in eight interleaved lanes (sender ``j`` in lane ``j % 8``)
-  combined pairwise, then the last ``n % 8`` one by one; above 128 the two halves' sums added. The
-  sparse evaluation keeps that tree and skips the zeros (adding 0.0 changes no sum but the sign of
-  a zero, and the order ends with ``+ 0.0``), so its result is the dense sum's to the bit -- and,
-  since the tree depends only on the world's size and the sender ids, it is the same however the
-  rows are batched, and on every machine.
+  the nearest sender, then the lowest id;
+* sums: :meth:`~Heard.sum` is the sequential left fold of a receiver's terms in sender order,
+  from +0.0 (``acc = 0.0; for t in terms: acc += t``); a robot that heard nobody sums to +0.0.
+  The order depends on nothing but the receiver's own pairs, so a sum is the same however the rows
+  are batched, and on every machine.
 
 **What a step keeps.** The simulation builds one :class:`Neighbourhood` a step, after the radio
 stage, and every node ticked in the step reads it. It keeps what several nodes ask alike -- the
@@ -55,11 +50,7 @@ the whole step at 10 to 46 times pymunk's own at 1,000 robots).
 
 from __future__ import annotations
 
-import functools
-import itertools
-import threading
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping
 from functools import cached_property
 from typing import Any
 
@@ -67,12 +58,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swarmbt import pmath
+from swarmbt.kernels import reductions
 from swarmbt.world.neighbours import Neighbours
 
 IntArray = NDArray[np.intp]
 F64 = NDArray[np.float64]
 
-NONE = -1
+NONE = reductions.NONE
 """The pair index :meth:`Heard.least_nonzero` and :meth:`Heard.nearest` give a robot that heard no
 matching sender."""
 
@@ -107,12 +99,6 @@ class Neighbourhood:
             self._given["rel_x"], self._given["rel_y"] = relative
         if bearing is not None:
             self._given["bearing"] = bearing
-        self.matrices: Callable[[], tuple[F64, F64, F64]] | None = None
-        """For a radio that also holds (rows, n) matrices (worlds up to the crossover): a call that
-        returns its ``range``, ``rel_x`` and ``rel_y`` matrices, one column per sender of the
-        receiver's world, the same bits as the pairs' at every pair. A helper with a matrix path (the
-        relative-neighbourhood test) reads them instead of laying the pairs out again. ``None``
-        for a radio that holds only the pairs."""
         self._memo: dict[str, tuple[F64, NDArray[np.bool_]]] = {}
         self._sent: dict[str, tuple[Any, np.ndarray]] = {}
         self._rows_done: dict[tuple[Any, ...], tuple[Any, Any]] = {}
@@ -152,11 +138,7 @@ class Neighbourhood:
         dist = np.ravel(range).take(flat).astype(np.float64)
         links = Neighbours(rows // n if n else 0, n, np.inf, indptr, receivers, senders, unknown, unknown, dist)
         relative = (np.ravel(rel_x).take(flat).astype(np.float64), np.ravel(rel_y).take(flat).astype(np.float64))
-        hood = cls(links, messages, relative=relative, bearing=np.ravel(bearing).take(flat).astype(np.float64))
-        matrices = (np.asarray(range, dtype=np.float64), np.asarray(rel_x, dtype=np.float64),
-                    np.asarray(rel_y, dtype=np.float64))
-        hood.matrices = lambda: matrices
-        return hood
+        return cls(links, messages, relative=relative, bearing=np.ravel(bearing).take(flat).astype(np.float64))
 
     @property
     def rows(self) -> int:
@@ -468,9 +450,13 @@ class Heard:
         """(m,) how many senders each robot heard (those where ``where`` holds, when given)."""
         if where is None:
             return np.diff(self.indptr).astype(np.int64)
-        cum = np.zeros(len(self) + 1, dtype=np.int64)
-        np.cumsum(np.asarray(where, dtype=np.bool_), out=cum[1:])
-        return cum.take(self.indptr[1:]) - cum.take(self.indptr[:-1])
+        return reductions.segment_counts(self._flags(where), self.indptr)
+
+    def _flags(self, where: ArrayLike) -> NDArray[np.bool_]:
+        flags = np.asarray(where, dtype=np.bool_)
+        if flags.shape != (len(self),):
+            raise ValueError(f"expected one flag per pair ({len(self)},), got shape {flags.shape}")
+        return flags
 
     def count_role(self, *codes: int) -> NDArray[np.int64]:
         """(m,) how many senders of one of the role ``codes`` each robot heard."""
@@ -490,7 +476,9 @@ class Heard:
 
     def any(self, where: NDArray[np.bool_] | None = None) -> NDArray[np.bool_]:
         """(m,) whether each robot heard any sender (any where ``where`` holds, when given)."""
-        return self.count(where) > 0
+        if where is None:
+            return self.indptr[1:] > self.indptr[:-1]
+        return reductions.segment_any(self._flags(where), self.indptr)
 
     def minimum(self, values: np.ndarray, where: NDArray[np.bool_] | None = None, *, empty: Any) -> np.ndarray:
         """(m,) per robot the least of the per-pair ``values`` (of the pairs where ``where`` holds,
@@ -501,7 +489,7 @@ class Heard:
         values = np.asarray(values)
         if where is not None:
             values = np.where(where, values, np.asarray(empty, dtype=values.dtype))
-        return self._segment_min(values, empty)
+        return reductions.segment_min(values, self.indptr, empty)
 
     def least_nonzero(self, key: str, where: NDArray[np.bool_] | None = None) -> tuple[NDArray[Any], IntArray]:
         """Per robot, the least value above zero heard for ``key`` and the pair that brought it.
@@ -524,69 +512,31 @@ class Heard:
         return self._least_nonzero(key, where)
 
     def _least_nonzero(self, key: str, where: NDArray[np.bool_] | None) -> tuple[NDArray[Any], IntArray]:
-        vals = self.values(key)
-        useful = vals > 0
-        if where is not None:
-            useful &= where
-        big = np.iinfo(vals.dtype).max if vals.dtype.kind in "iu" else np.inf
-        least = self._segment_min(np.where(useful, vals, big), big)
-        tied = useful & (vals == least.take(self.receiver))
-        pair = self._first_nearest(tied)
-        value = np.where(pair >= 0, least, 0).astype(vals.dtype)
-        return value, pair
+        return reductions.least_nonzero(self.values(key), self.range, where, self.indptr)
 
     def nearest(self, where: NDArray[np.bool_] | None = None) -> IntArray:
         """(m,) per robot the pair of its nearest sender (of those where ``where`` holds), the lowest
         sender id among equally near ones; :data:`NONE` where there is none."""
-        ok = np.ones(len(self), dtype=np.bool_) if where is None else np.asarray(where, dtype=np.bool_)
-        return self._first_nearest(ok)
-
-    def _first_nearest(self, ok: NDArray[np.bool_]) -> IntArray:
-        """Per row, the first pair among those ``ok`` at the row's least range of them."""
-        ranges = self.range
-        closest = self._segment_min(np.where(ok, ranges, np.inf), np.inf)
-        tied = np.flatnonzero(ok & (ranges == closest.take(self.receiver)))
-        rows = self.receiver.take(tied)
-        first = np.ones(len(tied), dtype=np.bool_)  # the first tied pair of each row
-        first[1:] = rows[1:] != rows[:-1]
-        out = np.full(len(self.rows), NONE, dtype=np.intp)
-        out[rows[first]] = tied[first]
-        return out
-
-    @cached_property
-    def _filled(self) -> tuple[IntArray, IntArray]:
-        """The rows with pairs, and where their pairs start."""
-        filled = np.flatnonzero(self.indptr[1:] > self.indptr[:-1])
-        return filled, self.indptr.take(filled)
-
-    def _segment_min(self, values: np.ndarray, empty: Any) -> np.ndarray:
-        """Per row, the minimum of its pairs' ``values``; ``empty`` for a row without pairs.
-
-        ``minimum.reduceat`` over the starts of the rows with pairs only: reduceat gives an empty
-        segment the element at its start instead of nothing, and with the empty rows left out each
-        start's reach ends exactly where the next row with pairs begins. (A minimum is exact in any
-        order; a sum would not be, which is why :meth:`sum` never uses reduceat.)
-        """
-        out = np.full(len(self.rows), empty, dtype=values.dtype)
-        filled, starts = self._filled
-        if len(filled):
-            out[filled] = np.minimum.reduceat(values, starts)
-        return out
+        ones = np.ones(len(self), dtype=np.int8)
+        return reductions.least_nonzero(ones, self.range, where, self.indptr)[1]
 
     def sum(self, terms: ArrayLike) -> F64:
-        """Per robot, the sum of per-pair ``terms`` over its pairs, in :func:`pmath.row_sums` order.
+        """Per robot, the sum of per-pair ``terms`` over its pairs.
+
+        The sum is the sequential left fold of the robot's terms in pair order -- ascending sender
+        row -- from +0.0: ``acc = 0.0; for t in terms: acc += t``; a robot that heard nobody gets
+        +0.0 (:func:`swarmbt.kernels.reductions.segment_sums`). Since the fold never reaches -0.0,
+        a term 0.0 changes no sum: masking terms to zero gives the bits of narrowing the pairs.
 
         ``terms`` is (pairs,) or (k, pairs) -- several quantities at once, e.g. a vector's x and y,
-        share the work of ordering -- and the result (m,) or (k, m). The order (module docstring)
-        gives the dense sum's bits exactly: ``row_sums`` of the (m, n) matrix of terms with 0.0 at
-        unheard senders.
+        in one call -- and the result (m,) or (k, m).
         """
         t = np.asarray(terms, dtype=np.float64)
         flat = t.ndim == 1
         t2 = t[None, :] if flat else t
         if t2.ndim != 2 or t2.shape[1] != len(self):
             raise ValueError(f"terms must be (pairs,) or (k, pairs) with pairs = {len(self)}, got {t.shape}")
-        out = tree_sums(t2, self.receiver, self.sender_id, len(self.rows), self.hood.links.n)
+        out = reductions.segment_sums(t2, self.indptr)
         return out[0] if flat else out
 
 
@@ -598,219 +548,4 @@ def _one_of(values: np.ndarray, codes: tuple[Any, ...]) -> NDArray[np.bool_]:
     return out
 
 
-# -- sums in row_sums' order, over pairs -----------------------------------------------------------------
-
-
-def tree_sums(terms: F64, receiver: IntArray, sender_id: IntArray, m: int, n: int) -> F64:
-    """(k, m) sums of ``terms`` (k, pairs) per receiver, in :func:`pmath.column_sums` order over
-    ``n`` senders with 0.0 for senders absent.
-
-    ``receiver`` (pairs,) in ``0 .. m - 1`` ascending and ``sender_id`` (pairs,) in ``0 .. n - 1``,
-    ascending within each receiver. Two ways, the same bits: the zero-filled (k, n, m) layout summed
-    by ``column_sums`` itself (the dense computation: time in proportion to m × n, quick for small
-    worlds and for crowds), or :func:`_block_sums`, the same tree evaluated over the pairs only
-    (time in proportion to the pairs, plus a fixed cost). :func:`_pairs_are_quicker` chooses.
-    """
-    k = terms.shape[0]
-    if n > _LANE_BLOCK and _pairs_are_quicker(k * n * m, n, len(receiver)):
-        return _block_sums(terms, receiver, sender_id, m, n)
-    cells = _zeros(k, n * m)
-    at = sender_id * m + receiver
-    for row, t in zip(cells, terms, strict=True):
-        row.put(at, t)  # one row at a time: a 2-d fancy assignment is several times slower
-    return pmath.column_sums(cells.reshape(k, n, m))
-
-
-_SCRATCH = threading.local()
-_FRESH = 1 << 13  # cells up to this many are allocated afresh; more come from a kept buffer
-
-
-def _zeros(k: int, cells: int) -> F64:
-    """A (k, cells) array of zeros, from a buffer kept per thread when it is large: a fresh one
-    that size costs its page faults on the first write, as much as the sums themselves (the
-    zero-filled layout of 100 worlds of 20 robots is 640 kB)."""
-    if k * cells <= _FRESH:
-        return np.zeros((k, cells))
-    buf: F64 | None = getattr(_SCRATCH, "zeros", None)
-    if buf is None or buf.size < k * cells:
-        buf = _SCRATCH.zeros = np.empty(k * cells)
-    out = buf[: k * cells].reshape(k, cells)
-    out.fill(0.0)
-    return out
-
-
-def _pairs_are_quicker(cells: int, n: int, pairs: int) -> bool:
-    """Whether :func:`_block_sums` beats the zero-filled layout, by a cost model fitted to
-    measurements (x and y summed together, 1 to 2,000 receivers of worlds of 129 to 2,000 robots,
-    spread out and in the start cluster; nanoseconds): the layout costs about 50,000 + 250 per
-    sender of the world (``column_sums``' calls) + 1.5 per cell; the pairs about 190,000 + 65 per
-    pair. Layouts beyond 2**24 cells are never built (their memory)."""
-    return cells > 1 << 24 or 190_000 + 65 * pairs < 50_000 + 250 * n + 1.5 * cells
-
-
-_LANE_BLOCK = 128  # column_sums sums up to this many values in lanes, more in halves
-
-
-@dataclass(frozen=True)
-class _Plan:
-    """``column_sums``' order for n values (n >= 8), as blocks and a binary tree over them.
-
-    Above 128 values ``column_sums`` splits into halves (the first rounded down to a multiple of 8)
-    until each part has at most 128: those parts are the *blocks*, left to right. Within a block of
-    length L, value o (from the block's start) below ``L - L % 8`` goes to lane ``o % 8`` as the
-    ``o // 8``-th term of its left fold; the rest, the block's *tail*, are added one by one after
-    the lanes are combined. The tree of halves has nodes ``0 .. B - 1`` for the blocks and the rest
-    for the sums of two halves; the sums of two blocks meet at their lowest common ancestor.
-    """
-
-    block_of: IntArray  # (n,) block of each value
-    offset: IntArray  # (n,) position within its block
-    full: IntArray  # (B,) each block's length rounded down to a multiple of 8
-    height: IntArray  # (nodes,) 0 for a block, one more than its higher half for a sum of halves
-    leftmost: IntArray  # (nodes,) the first block under each node
-    meeting: IntArray  # (B * B,) node where blocks a < b meet, at a * B + b (others unused)
-
-
-@functools.lru_cache(maxsize=32)
-def _plan(n: int) -> _Plan:
-    starts: list[int] = []
-    lengths: list[int] = []
-    children: list[tuple[int, int]] = []  # of each sum of halves, as node ids once numbered
-
-    def split(lo: int, length: int) -> int:
-        """``column_sums``' recursion; a reference to the part: block i as i, sum k as -1 - k."""
-        if length <= _LANE_BLOCK:
-            starts.append(lo)
-            lengths.append(length)
-            return len(starts) - 1
-        half = length // 2
-        half -= half % 8
-        left = split(lo, half)
-        right = split(lo + half, length - half)
-        children.append((left, right))  # after its halves: heights in one pass below
-        return -len(children)
-
-    split(0, n)
-    blocks = len(starts)
-    nodes = blocks + len(children)
-    height = np.zeros(nodes, dtype=np.intp)
-    leftmost = np.arange(nodes, dtype=np.intp)
-    under: list[list[int]] = [[b] for b in range(blocks)]  # the blocks under each node
-    for k, refs in enumerate(children):
-        left, right = (ref if ref >= 0 else blocks - 1 - ref for ref in refs)
-        me = blocks + k
-        height[me] = max(height[left], height[right]) + 1
-        leftmost[me] = leftmost[left]
-        under.append(under[left] + under[right])
-    meeting = np.zeros(blocks * blocks, dtype=np.intp)
-    for k, refs in enumerate(children):
-        left, right = (ref if ref >= 0 else blocks - 1 - ref for ref in refs)
-        a = np.asarray(under[left])
-        b = np.asarray(under[right])
-        meeting[(a[:, None] * blocks + b[None, :]).ravel()] = blocks + k
-    length = np.asarray(lengths, dtype=np.intp)
-    block_of = np.repeat(np.arange(blocks), length)
-    offset = np.arange(n) - np.repeat(np.asarray(starts, dtype=np.intp), length)
-    return _Plan(block_of, offset, length - length % 8, height, leftmost, meeting)
-
-
-def _block_sums(terms: F64, receiver: IntArray, sender_id: IntArray, m: int, n: int) -> F64:
-    """:func:`tree_sums` over the pairs only: ``column_sums``' tree (:class:`_Plan`) with every
-    absent value skipped.
-
-    1. Each (receiver, block) with terms is a *group* (contiguous: pairs are in sender order). A
-       group of one term sums to that term ``+ 0.0``; the others go through the block's steps,
-       :func:`_lane_sums`, and ``+ 0.0``.
-    2. The blocks' sums go up the tree of halves. Between consecutive groups of a receiver lies a
-       *boundary*: the node where their sums meet. In order of height, each boundary adds the run
-       of groups under its right half (whose first group holds their sum by then) into the run
-       under its left half, whose first group is found from the node's first block. Boundaries of
-       one height never share a run (between two of them lies a higher one), so each height is
-       one vectorised step. A node with only one half heard passes that half's sum up unchanged,
-       as adding the absent half's 0.0 would.
-    Starting lanes at 0.0 instead of the first term, and skipping absent terms, can change only the
-    sign of a zero, and every block ends with ``+ 0.0`` as ``column_sums`` does; so the sums are
-    the dense ones, bit for bit.
-    """
-    plan = _plan(n)
-    blocks = len(plan.full)
-    block = plan.block_of.take(sender_id)
-    group_key = receiver * blocks + block
-    new = np.ones(len(group_key), dtype=np.bool_)
-    new[1:] = group_key[1:] != group_key[:-1]
-    first = np.flatnonzero(new)
-    size = np.diff(np.append(first, len(group_key)))
-    totals = [t.take(first) for t in terms]  # a group of one: its term (+ 0.0 below)
-    multi = np.flatnonzero(size > 1)
-    if len(multi):
-        lane_sums = _lane_sums(plan, terms, block, sender_id, first.take(multi), size.take(multi))
-        for total, sums in zip(totals, lane_sums, strict=True):
-            total[multi] = sums
-    for total in totals:
-        total += 0.0
-
-    seg = receiver.take(first)
-    same = np.flatnonzero(seg[1:] == seg[:-1])  # boundaries: group same + 1 follows group same
-    if len(same):
-        keys = group_key.take(first)
-        blk = block.take(first)
-        meet = plan.meeting.take(blk.take(same) * blocks + blk.take(same + 1))
-        start = np.searchsorted(keys, seg.take(same) * blocks + plan.leftmost.take(meet))
-        height = plan.height.take(meet).astype(np.uint8)
-        by_height = np.argsort(height, kind="stable")
-        bounds = np.searchsorted(height.take(by_height), np.arange(1, int(height.max()) + 2))
-        for lo, hi in itertools.pairwise(bounds.tolist()):
-            these = by_height[lo:hi]
-            into, add = start.take(these), same.take(these) + 1
-            for total in totals:
-                total[into] += total.take(add)
-    heads = np.ones(len(first), dtype=np.bool_)
-    heads[1:] = seg[1:] != seg[:-1]
-    out = np.zeros((len(terms), m))
-    for row, total in zip(out, totals, strict=True):
-        row[seg[heads]] = total[heads]
-    return out
-
-
-def _lane_sums(
-    plan: _Plan, terms: F64, block: IntArray, sender_id: IntArray, starts: IntArray, sizes: IntArray
-) -> list[F64]:
-    """Per term row, the block sums (before the final ``+ 0.0``) of the groups of pairs
-    ``starts[g] : starts[g] + sizes[g]``: eight lane accumulators per group, starting at 0.0, the
-    lane terms added in the order of their place in the lane (every lane's first term, then every
-    lane's second, ...: each lane's left fold); the lanes combined ``((l0 + l1) + (l2 + l3)) +
-    ((l4 + l5) + (l6 + l7))``; then the tail added one by one."""
-    groups = len(starts)
-    group = np.repeat(np.arange(groups), sizes)
-    at = np.arange(len(group)) + np.repeat(starts - (np.cumsum(sizes) - sizes), sizes)  # their pairs
-    offset = plan.offset.take(sender_id.take(at))
-    full = plan.full.take(block.take(at))
-    lane = np.flatnonzero(offset < full)
-    slot = group.take(lane) * 8 + offset.take(lane) % 8
-    place = (offset.take(lane) // 8).astype(np.uint8)
-    by_place = np.argsort(place, kind="stable")
-    bounds = np.searchsorted(place.take(by_place), np.arange(_LANE_BLOCK // 8 + 1)).tolist()
-    steps = []  # (slots, pairs) for each place: at most one term per lane of a group
-    for lo, hi in itertools.pairwise(bounds):
-        these = by_place[lo:hi]
-        if len(these):
-            steps.append((slot.take(these), at.take(lane.take(these))))
-    tail = np.flatnonzero(offset >= full)
-    rank = offset.take(tail) - full.take(tail)
-    tails = [(group.take(tail[rank == c]), at.take(tail[rank == c])) for c in range(int(rank.max(initial=-1)) + 1)]
-    out = []
-    for t in terms:
-        lanes = np.zeros((groups, 8))
-        flat = lanes.reshape(-1)
-        for slots, pairs in steps:
-            flat[slots] += t.take(pairs)
-        two = lanes[:, 0::2] + lanes[:, 1::2]
-        four = two[:, 0::2] + two[:, 1::2]
-        total = four[:, 0] + four[:, 1]
-        for rows, pairs in tails:  # one by one, in order
-            total[rows] += t.take(pairs)
-        out.append(total)
-    return out
-
-
-__all__ = ["NONE", "Heard", "Neighbourhood", "tree_sums"]
+__all__ = ["NONE", "Heard", "Neighbourhood"]

@@ -16,7 +16,7 @@ import pytest
 
 from swarmbt import pmath
 from swarmbt.bt.context import Radio
-from swarmbt.neighbourhood import NONE, Heard, Neighbourhood, _block_sums, tree_sums
+from swarmbt.neighbourhood import NONE, Heard, Neighbourhood
 from swarmbt.world.geometry import pairwise
 from swarmbt.world.neighbours import find_neighbours
 from swarmbt.world.radio import hear
@@ -205,32 +205,16 @@ def test_nearest_is_the_loop_and_a_dense_argmin(worlds: int, n: int, spread: flo
     np.testing.assert_array_equal(heard.sender_id[heard.nearest()[some]], dense[some])
 
 
-def _documented_order(values: list[float]) -> float:
-    """The sum order the module documents, written out again: below 8 values one by one from 0.0;
-    up to 128 in eight lanes (value i in lane i % 8) combined pairwise, then the rest one by one,
-    then + 0.0; above 128 the halves (the first rounded down to a multiple of 8) added."""
-    n = len(values)
-    if n < 8:
-        total = 0.0
-        for v in values:
-            total += v
-        return total
-    if n > 128:
-        half = n // 2 - (n // 2) % 8
-        return _documented_order(values[:half]) + _documented_order(values[half:])
-    full = n - n % 8
-    lanes = list(values[:8])
-    for start in range(8, full, 8):
-        for lane in range(8):
-            lanes[lane] += values[start + lane]
-    total = ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]))
-    for v in values[full:]:
+def _fold(values: list[float]) -> float:
+    """The sum order the module documents, written out again: one by one in sender order, from 0.0."""
+    total = 0.0
+    for v in values:
         total += v
-    return total + 0.0
+    return total
 
 
 @pytest.mark.parametrize(("worlds", "n", "spread"), PARAMS)
-def test_sums_are_the_dense_sums_bit_for_bit(worlds: int, n: int, spread: float) -> None:
+def test_sums_are_the_folds_in_sender_order_bit_for_bit(worlds: int, n: int, spread: float) -> None:
     world = _world(n + 4, worlds, n, spread)
     radio = world.radio
     rows = worlds * n
@@ -238,15 +222,16 @@ def test_sums_are_the_dense_sums_bit_for_bit(worlds: int, n: int, spread: float)
     for idx in _row_sets(rows, np.random.default_rng(5)):
         heard = world.hood.of(idx)
         chosen = np.arange(rows) if idx is None else idx
-        # the spring of spring_force, against the dense expression it replaced
+        # the spring of spring_force, against each dense row folded in sender order (0.0 where
+        # unheard, which changes no fold)
         links = heard.where(heard.range > 0)
         k = a_rc - b / links.range
         fx, fy = links.sum(np.stack([k * links.rel_x, k * links.rel_y]))
         mask = radio.heard[chosen] & (radio.range[chosen] > 0)
         with np.errstate(divide="ignore", invalid="ignore"):  # zero ranges, outside the mask
             kd = a_rc - b / radio.range[chosen]
-            dx = pmath.row_sums(np.where(mask, kd * radio.rel_x[chosen], 0.0))
-            dy = pmath.row_sums(np.where(mask, kd * radio.rel_y[chosen], 0.0))
+            dx = np.array([_fold(row) for row in np.where(mask, kd * radio.rel_x[chosen], 0.0).tolist()])
+            dy = np.array([_fold(row) for row in np.where(mask, kd * radio.rel_y[chosen], 0.0).tolist()])
         np.testing.assert_array_equal(_bits(fx), _bits(dx))
         np.testing.assert_array_equal(_bits(fy), _bits(dy))
         # one quantity, against the loop over every sender of the world, 0.0 where unheard
@@ -256,7 +241,7 @@ def test_sums_are_the_dense_sums_bit_for_bit(worlds: int, n: int, spread: float)
             row = [0.0] * n
             for j in world.heard_by(r):
                 row[j] = float(radio.rel_x[r, j] * radio.range[r, j] - radio.rel_y[r, j])
-            assert _bits(np.float64(got[kk])) == _bits(np.float64(_documented_order(row)))
+            assert _bits(np.float64(got[kk])) == _bits(np.float64(_fold(row)))
 
 
 def test_batching_never_changes_a_sum() -> None:
@@ -267,31 +252,6 @@ def test_batching_never_changes_a_sum() -> None:
     for r in (0, 1, 1999, 2000, 3999):
         alone = world.hood.of(np.array([r]))
         assert _bits(alone.sum(alone.rel_x / (alone.range + 1.0)))[0] == _bits(whole)[r]
-
-
-@pytest.mark.parametrize("n", [2, 7, 8, 9, 16, 20, 127, 128, 129, 136, 137, 300, 1000, 2000, 2500])
-def test_both_ways_of_summing_give_the_same_bits_on_awkward_terms(n: int) -> None:
-    rng = np.random.default_rng(n)
-    m = 24
-    density = rng.uniform(0.05, 1.0, m)
-    heard = rng.uniform(size=(m, n)) < density[:, None]  # from nearly empty rows to full ones
-    heard[0] = False  # a row that heard nobody
-    heard[1] = True  # and one that heard everybody
-    receiver, sender = np.nonzero(heard)
-    scale = 10.0 ** rng.integers(-12, 12, len(receiver))
-    terms = np.stack([rng.normal(size=len(receiver)) * scale, rng.normal(size=len(receiver))])
-    terms[1, rng.uniform(size=len(receiver)) < 0.3] = -0.0  # negative zeros, whole rows of them
-    terms[1, receiver == 2] = -0.0
-    terms[0, receiver == 3] = np.where(rng.uniform(size=(receiver == 3).sum()) < 0.5, 1e300, -1e300)
-    dense = np.zeros((2, m, n))
-    dense[:, receiver, sender] = terms
-    expect = np.stack([pmath.row_sums(dense[0]), pmath.row_sums(dense[1])])
-    np.testing.assert_array_equal(_bits(tree_sums(terms, receiver, sender, m, n)), _bits(expect))
-    if n >= 8:
-        np.testing.assert_array_equal(_bits(_block_sums(terms, receiver, sender, m, n)), _bits(expect))
-    assert _bits(expect[1, 2]) == 0  # a sum of negative zeros is +0.0, both ways
-    for r in range(4):
-        assert _bits(np.float64(_documented_order(dense[0, r].tolist()))) == _bits(expect[0, r])
 
 
 def test_where_narrows_and_keeps_what_was_already_read() -> None:

@@ -1,8 +1,8 @@
 """The node library's helpers give every robot the same bits whether it is ticked alone or in a
-batch, and the spring sum is the dense definition's sum.
+batch, and the spring sum is the fold the neighbourhood API defines.
 
-The spring of ``spring_force`` and ``line_spring`` is summed over pairs (:func:`spring`) in
-:func:`swarmbt.pmath.row_sums`' order over the world's senders, unheard senders adding 0.0; the
+The spring of ``spring_force`` and ``line_spring`` is summed over pairs (:func:`spring`) one by one
+in sender order from +0.0 (unheard senders would add 0.0, which changes no such sum); the
 steering candidates of ``follow_gradient`` are scored per (robot, body) pair (``_steer_pairs``)
 with a shortcut when every robot has one pair. Both executors run them, so neither may depend on
 the batch.
@@ -13,8 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from swarmbt import pmath
-from swarmbt.behaviors._util import _steer_pairs, aligned_empty, scratch, spring
+from swarmbt.behaviors._util import _steer_pairs, spring
 from swarmbt.testing import NodeHarness
 
 RNG = np.random.default_rng(20261212)
@@ -24,8 +23,15 @@ def _bits(a: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64).view(np.int64)
 
 
+def _fold(values: list[float]) -> float:
+    total = 0.0
+    for v in values:
+        total += v
+    return total
+
+
 @pytest.mark.parametrize(("worlds", "n"), [(1, 5), (30, 20), (1, 200), (1, 300)])
-def test_spring_is_the_dense_sum_and_the_same_for_each_row_alone(worlds: int, n: int) -> None:
+def test_spring_is_the_fold_over_senders_and_the_same_for_each_row_alone(worlds: int, n: int) -> None:
     h = NodeHarness("hold_position", robots=n, worlds=worlds, hardware={"comm_range": 1.0})
     spread = 0.5 * np.sqrt(n)
     rows = worlds * n
@@ -40,8 +46,8 @@ def test_spring_is_the_dense_sum_and_the_same_for_each_row_alone(worlds: int, n:
     with np.errstate(divide="ignore", invalid="ignore"):  # at zero range (a robot's own column)
         k = np.float64(2.5) / np.float64(1.0) - np.float64(0.25) / radio.range
         dense_x, dense_y = np.where(mask, k * radio.rel_x, 0.0), np.where(mask, k * radio.rel_y, 0.0)
-    assert np.array_equal(_bits(fx), _bits(pmath.row_sums(dense_x)))
-    assert np.array_equal(_bits(fy), _bits(pmath.row_sums(dense_y)))
+    assert np.array_equal(_bits(fx), _bits(np.array([_fold(row) for row in dense_x.tolist()])))
+    assert np.array_equal(_bits(fy), _bits(np.array([_fold(row) for row in dense_y.tolist()])))
     assert mask.any()
     for r in range(0, h.rows, max(1, h.rows // 11)):
         one = ctx.heard(np.array([r]))
@@ -74,12 +80,3 @@ def test_steer_same_for_one_pair_each_and_for_many() -> None:
         singles += int(mine.sum()) == 1
         assert _bits(h1)[0] == _bits(heading)[i] and s1[0] == spin[i]
     assert 0 < singles < k  # both paths were taken
-
-
-@pytest.mark.parametrize(("shape", "dtype"), [((20, 2000), np.float32), ((2, 20, 300), np.float64), ((7,), np.int32)])
-def test_scratch_arrays_start_on_a_cache_line(shape: tuple[int, ...], dtype: type) -> None:
-    for a in (aligned_empty(shape, dtype), *scratch(shape, 3, f"test-{len(shape)}", dtype)):
-        assert a.shape == shape and a.dtype == dtype and a.flags.c_contiguous and a.flags.writeable
-        assert a.ctypes.data % 64 == 0
-        a[...] = 1  # the whole array is usable memory
-        assert a.reshape(-1).sum() == a.size
