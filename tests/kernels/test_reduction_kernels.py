@@ -60,7 +60,10 @@ def test_sums_twin_is_the_reference_and_the_fold(case: tuple[np.ndarray, np.ndar
             acc = 0.0
             for t in terms[i, indptr[r] : indptr[r + 1]].tolist():
                 acc += t
-            assert _bits(np.array([acc]))[0] == _bits(want[i, r : r + 1])[0]
+            if acc != acc:  # NaN: Python's addition need not keep the operand's payload
+                assert np.isnan(want[i, r])
+            else:
+                assert _bits(np.array([acc]))[0] == _bits(want[i, r : r + 1])[0]
 
 
 def test_sums_of_nothing_and_of_negative_zeros_are_positive_zero() -> None:
