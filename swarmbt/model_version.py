@@ -17,10 +17,11 @@ alone change it, not the model): ``python scripts/make_golden.py`` prints both.
 
 from __future__ import annotations
 
-MODEL_VERSION = 1
-"""The model of swarmbt 0.2.0: the paper's algorithms with this round's worlds, food and floods."""
+MODEL_VERSION = 2
+"""Version 2: every sum over the pairs a robot heard is the left fold of its terms in sender order
+(version 1, swarmbt 0.2.0, added them in the dense matrices' pairwise order)."""
 
-GOLDEN_FINGERPRINT = "fed85287835186993249cc14fa6bb46fa304f196466f7880bb125c8069a098a1"
+GOLDEN_FINGERPRINT = "e5fe8cc887e1be75629708d88ca1448567e3f4dc3954236d1f1af8de683340af"
 """:func:`swarmbt.golden.fingerprint` of the golden digests that :data:`MODEL_VERSION` gives."""
 
 __all__ = ["GOLDEN_FINGERPRINT", "MODEL_VERSION"]
