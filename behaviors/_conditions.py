@@ -13,10 +13,9 @@ from typing import ClassVar
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext, read_rows
-from swarmbt.bt.node import Node, NodeParams
+from swarmbt.nodes import IndexArray, KeySpec, Node, NodeParams, TickContext, read_rows, verdict
 
-from ._util import TWO_PI, verdict
+from ._util import TWO_PI
 
 
 class SenseCondition(Node):

@@ -1,4 +1,4 @@
-"""Shared pieces of the node library: parameter checks, statuses, steering, the spring sum.
+"""Shared pieces of the node library: steering and the spring sum.
 
 Every node computes each robot's result from that robot's readings only, and the two executors call
 a node with all rows at once or one row at a time. Nodes read what a robot heard through
@@ -12,16 +12,12 @@ relative-neighbourhood test of ``line_spring`` has a module of its own, :mod:`._
 from __future__ import annotations
 
 import threading
-from collections.abc import Iterable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath
-from swarmbt.bt import status
 from swarmbt.bt.context import KeySpec, TickContext, read_rows
-from swarmbt.bt.node import WorldInfo
-from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.neighbourhood import Heard
 
 TWO_PI = np.float64(2.0 * np.pi)
@@ -32,52 +28,6 @@ CLOCK_ANGLE_SPEC = KeySpec(
     0.0,
     "radians the puller's sweep clock has turned since it was last reset (never wrapped)",
 )
-
-
-def require_role(world: WorldInfo, role: str, param: str | tuple[str | int, ...]) -> None:
-    """Raise a ``ScenarioError`` on ``param`` unless ``role`` is one of the scenario's roles."""
-    if role not in world.roles:
-        path = (param,) if isinstance(param, str) else param
-        raise ScenarioError(
-            f"unknown role '{role}' (roles: {', '.join(world.roles)})",
-            path,
-            hint=did_you_mean(role, world.roles),
-        )
-
-
-def require_signal(world: WorldInfo, signal: str, param: str, kinds: Iterable[str]) -> None:
-    """Raise a ``ScenarioError`` on ``param`` unless ``signal`` is declared with one of ``kinds``."""
-    allowed = tuple(kinds)
-    kind = world.signals.get(signal)
-    if kind is None:
-        declared = ", ".join(sorted(world.signals)) or "none"
-        raise ScenarioError(
-            f"unknown signal '{signal}' (declared signals: {declared})",
-            (param,),
-            hint=did_you_mean(signal, world.signals),
-        )
-    if kind not in allowed:
-        same_kind = sorted(name for name, k in world.signals.items() if k in allowed)
-        hint = did_you_mean(signal, same_kind)
-        if hint is None:
-            hint = f"declared {' or '.join(allowed)} signals: {', '.join(same_kind) or 'none'}"
-        raise ScenarioError(
-            f"signal '{signal}' is a {kind}; this node needs a {' or '.join(allowed)}", (param,), hint=hint
-        )
-
-
-def verdict(ok: np.ndarray) -> NDArray[np.int8]:
-    """SUCCESS where ``ok`` is true, FAILURE elsewhere: ``status.from_bool`` in one NumPy call."""
-    if ok.dtype != np.bool_:
-        ok = ok.astype(bool)
-    return np.subtract(status.FAILURE, ok, dtype=np.int8)
-
-
-def constant(code: np.int8, m: int) -> NDArray[np.int8]:
-    """A fresh int8 array of ``m`` copies of the status ``code``."""
-    out = np.empty(m, dtype=np.int8)
-    out.fill(code)
-    return out
 
 
 CONTACT_RADII = 3.0

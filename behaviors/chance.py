@@ -10,10 +10,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt.context import IndexArray, TickContext
-from swarmbt.bt.node import Node, NodeParams, register
-
-from ._util import verdict
+from swarmbt.nodes import IndexArray, Node, NodeParams, TickContext, register, verdict
 
 
 @register

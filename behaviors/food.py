@@ -12,11 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarmbt.bt.context import IndexArray, TickContext
-from swarmbt.bt.node import Node, NodeParams, register
+from swarmbt.nodes import IndexArray, Node, NodeParams, TickContext, register, verdict
 
 from ._conditions import FlagCondition
-from ._util import verdict
 
 
 @register

@@ -23,21 +23,22 @@ import numpy as np
 from pydantic import Field
 
 from swarmbt import pmath
-from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext
-from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
-
-from ._conditions import TurnsCondition
-from ._util import (
-    CLOCK_ANGLE,
-    CLOCK_ANGLE_SPEC,
-    TWO_PI,
+from swarmbt.nodes import (
+    GradientRef,
+    IndexArray,
+    KeySpec,
+    Node,
+    NodeParams,
+    RoleRef,
+    TickContext,
     constant,
-    require_role,
-    require_signal,
-    spring,
+    register,
+    status,
     verdict,
 )
+
+from ._conditions import TurnsCondition
+from ._util import CLOCK_ANGLE, CLOCK_ANGLE_SPEC, TWO_PI, spring
 
 HALF_PI = np.float64(np.pi / 2)
 
@@ -57,15 +58,11 @@ class SpringForce(Node):
     class Params(NodeParams):
         a: float = Field(default=1.0, ge=0.0, description="attraction per unit of r/r_c (grows with distance)")
         b: float = Field(default=0.5, ge=0.0, description="constant repulsion along r̂")
-        roles: list[str] | None = Field(
+        roles: list[RoleRef] | None = Field(
             default=None, description="count only neighbours with one of these roles (none: every neighbour)"
         )
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        for k, role in enumerate(self.params.roles or []):
-            require_role(world, role, ("roles", k))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
@@ -103,12 +100,11 @@ class ClockForce(Node):
         period_per_hop: float = Field(
             default=200.0, ge=0.0, description="extra steps per turn for each hop between puller and nest"
         )
-        signal: str = Field(default="nest_gradient", description="gradient whose hop count lengthens the period")
+        signal: GradientRef = Field(
+            default="nest_gradient", description="gradient whose hop count lengthens the period"
+        )
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_signal(world, self.params.signal, "signal", ("gradient",))
 
     def blackboard_keys(self) -> dict[str, KeySpec]:
         return {CLOCK_ANGLE: CLOCK_ANGLE_SPEC}

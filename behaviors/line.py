@@ -28,10 +28,9 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, TickContext, all_rows, read_rows
-from swarmbt.bt.node import Node, NodeParams, register
+from swarmbt.bt.context import all_rows
 from swarmbt.neighbourhood import Heard
+from swarmbt.nodes import IndexArray, Node, NodeParams, TickContext, read_rows, register, status
 
 from ._relative import relative_heard
 from ._util import spring

@@ -29,11 +29,10 @@ import numpy as np
 from pydantic import Field
 
 from swarmbt import pmath
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext
-from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
+from swarmbt.nodes import GradientRef, IndexArray, KeySpec, Node, NodeParams, TickContext, register, verdict
 
 from ._conditions import TurnsCondition
-from ._util import CLOCK_ANGLE, CLOCK_ANGLE_SPEC, TWO_PI, require_signal, verdict
+from ._util import CLOCK_ANGLE, CLOCK_ANGLE_SPEC, TWO_PI
 
 LINE_ANGLE = "line_angle"
 LINE_ANGLE_SPEC = KeySpec(
@@ -67,7 +66,7 @@ class TrackLine(Node):
     primary = "signal"
 
     class Params(NodeParams):
-        signal: str = Field(
+        signal: GradientRef = Field(
             default="nest_gradient", description="gradient whose least heard value marks the way down the line"
         )
         max_jump: float = Field(
@@ -78,9 +77,6 @@ class TrackLine(Node):
         )
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_signal(world, self.params.signal, "signal", ("gradient",))
 
     def blackboard_keys(self) -> dict[str, KeySpec]:
         return {LINE_ANGLE: LINE_ANGLE_SPEC, LINE_DIRECTION: LINE_DIRECTION_SPEC}

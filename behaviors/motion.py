@@ -15,11 +15,21 @@ import numpy as np
 from pydantic import Field
 
 from swarmbt import pmath
-from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext, read_rows, write_rows
-from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
+from swarmbt.nodes import (
+    GradientRef,
+    IndexArray,
+    KeySpec,
+    Node,
+    NodeParams,
+    TickContext,
+    constant,
+    read_rows,
+    register,
+    status,
+    write_rows,
+)
 
-from ._util import SPIN_SPEC, constant, require_signal, steer_clear
+from ._util import SPIN_SPEC, steer_clear
 
 HALF_PI = np.float64(np.pi / 2)
 PI = np.float64(np.pi)
@@ -137,16 +147,13 @@ class FollowGradient(Node):
     primary = "signal"
 
     class Params(NodeParams):
-        signal: str = Field(description="a gradient declared under signals: (e.g. nest_gradient)")
+        signal: GradientRef = Field(description="a gradient declared under signals: (e.g. nest_gradient)")
         speed: float = Field(default=1.0, gt=0.0, le=1.0, description="forward speed, fraction of max_speed")
         pass_distance: float = Field(
             default=3.0, ge=0.0, description="within this many body radii of the target, veer to pass it"
         )
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_signal(world, self.params.signal, "signal", ("gradient",))
 
     def blackboard_keys(self) -> dict[str, KeySpec]:
         return {FOLLOW_SPIN: SPIN_SPEC}
@@ -225,7 +232,7 @@ class MoveAlongForce(Node):
             default=True, description="robots touching the nest (not pullers) stand still"
         )
         deadband: float = Field(default=0.0, ge=0.0, description="forces weaker than this give no motion")
-        nest_signal: str | None = Field(
+        nest_signal: GradientRef | None = Field(
             default=None,
             description="gradient whose value 1 marks robots at the nest; hold only if few are heard",
         )
@@ -240,10 +247,6 @@ class MoveAlongForce(Node):
         )
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        if self.params.nest_signal is not None:
-            require_signal(world, self.params.nest_signal, "nest_signal", ("gradient",))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params

@@ -9,19 +9,17 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt.context import IndexArray, TickContext
-from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
-from swarmbt.errors import ScenarioError, SwarmBTError, did_you_mean
-
-from ._util import verdict
+from swarmbt.errors import SwarmBTError
+from swarmbt.nodes import IndexArray, Node, NodeParams, PhaseRef, TickContext, WorldInfo, register, verdict
 
 
 @register
 class PhaseIs(Node):
     """SUCCESS for robots whose current phase is ``phase``, FAILURE for the others.
 
-    The phase name is resolved to its code when the scenario loads (``setup``), so a misspelt phase
-    is an error in the scenario file rather than a condition that is never true.
+    The phase name is checked and resolved to its code when the scenario loads (a ``PhaseRef``, then
+    ``setup``), so a misspelt phase is an error in the scenario file rather than a condition that is
+    never true.
     """
 
     name = "phase_is"
@@ -29,19 +27,12 @@ class PhaseIs(Node):
     primary = "phase"
 
     class Params(NodeParams):
-        phase: str = Field(description="phase name, one of the scenario's phases")
+        phase: PhaseRef = Field(description="phase name, one of the scenario's phases")
 
     params: Params
     _code: int | None = None
 
     def setup(self, world: WorldInfo) -> None:
-        if self.params.phase not in world.phases:
-            declared = ", ".join(world.phases) or "none"
-            raise ScenarioError(
-                f"unknown phase '{self.params.phase}' (phases: {declared})",
-                ("phase",),
-                hint=did_you_mean(self.params.phase, world.phases),
-            )
         self._code = world.phases.index(self.params.phase)
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:

@@ -13,13 +13,23 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, TickContext, read_rows, write_rows
-from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
-from swarmbt.errors import ScenarioError
+from swarmbt.nodes import (
+    IndexArray,
+    Node,
+    NodeParams,
+    RoleRef,
+    ScenarioError,
+    TickContext,
+    WorldInfo,
+    constant,
+    read_rows,
+    register,
+    status,
+    verdict,
+    write_rows,
+)
 
 from ._conditions import FlagCondition
-from ._util import constant, require_role, verdict
 
 
 @register
@@ -34,12 +44,9 @@ class RoleIs(Node):
     primary = "role"
 
     class Params(NodeParams):
-        role: str = Field(description="role name, one of swarm.roles (e.g. walker, beacon)")
+        role: RoleRef = Field(description="role name, one of swarm.roles (e.g. walker, beacon)")
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_role(world, self.params.role, "role")
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         return verdict(read_rows(ctx.bb["role"], idx) == ctx.role_code(self.params.role))
@@ -60,7 +67,7 @@ class HearsRole(Node):
     primary = "role"
 
     class Params(NodeParams):
-        role: str = Field(description="role to count among the heard neighbours")
+        role: RoleRef = Field(description="role to count among the heard neighbours")
         at_least: int = Field(default=0, ge=0, description="fewest such neighbours for SUCCESS")
         at_most: int | None = Field(
             default=None, ge=0, description="most such neighbours for SUCCESS (none: no upper bound)"
@@ -69,7 +76,6 @@ class HearsRole(Node):
     params: Params
 
     def setup(self, world: WorldInfo) -> None:
-        require_role(world, self.params.role, "role")
         p = self.params
         if p.at_most is not None and p.at_most < p.at_least:
             raise ScenarioError(f"at_most ({p.at_most}) is below at_least ({p.at_least})", ("at_most",))
@@ -100,12 +106,9 @@ class SetRole(Node):
     primary = "role"
 
     class Params(NodeParams):
-        role: str = Field(description="role to take on, one of swarm.roles")
+        role: RoleRef = Field(description="role to take on, one of swarm.roles")
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_role(world, self.params.role, "role")
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         write_rows(ctx.bb["role"], idx, ctx.role_code(self.params.role))

@@ -6,7 +6,7 @@ world computes them each step before the trees tick.
 
 from __future__ import annotations
 
-from swarmbt.bt.node import register
+from swarmbt.nodes import register
 
 from ._conditions import SenseCondition
 

@@ -12,12 +12,22 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext, read_rows
-from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
+from swarmbt.nodes import (
+    FloodRef,
+    GradientRef,
+    IndexArray,
+    KeySpec,
+    Node,
+    NodeParams,
+    SignalRef,
+    TickContext,
+    constant,
+    read_rows,
+    register,
+    status,
+    verdict,
+)
 from swarmbt.world.signals import EPOCHS, flood_version_keys
-
-from ._util import constant, require_signal, verdict
 
 
 @register
@@ -33,12 +43,9 @@ class SignalNonzero(Node):
     primary = "signal"
 
     class Params(NodeParams):
-        signal: str = Field(description="a gradient or flood declared under signals:")
+        signal: SignalRef = Field(description="a gradient or flood declared under signals:")
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         return verdict(read_rows(ctx.bb[self.params.signal], idx) != 0)
@@ -58,7 +65,7 @@ class SignalZeroFor(Node):
     primary = "signal"
 
     class Params(NodeParams):
-        signal: str = Field(description="a gradient declared under signals:")
+        signal: GradientRef = Field(description="a gradient declared under signals:")
         steps: int = Field(default=1, ge=1, description="consecutive steps at 0 needed for SUCCESS")
 
     params: Params
@@ -66,9 +73,6 @@ class SignalZeroFor(Node):
     @property
     def _counter(self) -> str:
         return f"{self.params.signal}.zero_for"
-
-    def setup(self, world: WorldInfo) -> None:
-        require_signal(world, self.params.signal, "signal", ("gradient",))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         return verdict(ctx.bb[self._counter][idx] >= self.params.steps)
@@ -90,15 +94,12 @@ class HearsSignal(Node):
     primary = "signal"
 
     class Params(NodeParams):
-        signal: str = Field(description="a gradient or flood declared under signals:")
+        signal: SignalRef = Field(description="a gradient or flood declared under signals:")
         at_most: int | None = Field(
             default=None, ge=1, description="count only values up to this (1: the neighbour is a source)"
         )
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_signal(world, self.params.signal, "signal", ("gradient", "flood"))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         heard = ctx.heard(idx)
@@ -116,12 +117,9 @@ class _FloodAction(Node):
     primary = "signal"
 
     class Params(NodeParams):
-        signal: str = Field(description="a flood declared under signals:")
+        signal: FloodRef = Field(description="a flood declared under signals:")
 
     params: Params
-
-    def setup(self, world: WorldInfo) -> None:
-        require_signal(world, self.params.signal, "signal", ("flood",))
 
 
 @register

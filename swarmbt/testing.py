@@ -99,7 +99,7 @@ def node_params(node: type[Node] | str, raw: Any, *, world: WorldInfo) -> NodePa
     if isinstance(raw, NodeParams):
         if not isinstance(raw, cls.Params):
             raise ScenarioError(f"parameters for '{cls.name}' must be {cls.__qualname__}.Params", (cls.name,))
-        cls(raw).setup(world)
+        cls(raw).bind(world)
         return raw
     spec = parse_tree({cls.name: raw}, (), resolve=_no_subtrees, world=world, registry=_registry_for(cls))
     assert isinstance(spec, LeafSpec)

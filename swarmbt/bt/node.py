@@ -6,28 +6,32 @@ every robot at once, the py_trees executor with one robot at a time -- so a node
 robot's result from that robot's own rows only (its blackboard, senses and what it heard).
 
 Lifecycle, after py_trees: ``__init__`` takes pure configuration (validated parameters);
-:meth:`Node.setup` binds to a scenario (checks that named signals and roles exist, declares the
-blackboard keys the node needs); :meth:`Node.initialise` runs for robots whose previous status was
+:meth:`Node.bind` binds to a scenario: every typed reference (:mod:`swarmbt.bt.refs`: the roles,
+signals and phases a parameter names) is checked centrally, then the node's own :meth:`Node.setup`
+runs the checks of other kinds; :meth:`Node.initialise` runs for robots whose previous status was
 not RUNNING, just before :meth:`Node.update`; :meth:`Node.terminate` runs when a robot's status
 becomes SUCCESS or FAILURE, or when a running node is interrupted (new status INVALID).
 
 Parameters are declared as a pydantic model, ``Params``, nested in the node class: typed, with
 defaults and a description per field (BehaviorTree.CPP calls these ports). A YAML tree naming an
-unknown parameter or a wrong type is rejected when the scenario loads.
+unknown parameter or a wrong type is rejected when the scenario loads. Node authors import all of
+this from :mod:`swarmbt.nodes`.
 """
 
 from __future__ import annotations
 
 import importlib
 import importlib.metadata
+import types
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar, Literal, TypeVar
+from typing import Annotated, Any, ClassVar, Literal, TypeVar, Union, get_args, get_origin
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext
+from swarmbt.bt.refs import REF_KEY, field_reference, reference_errors
 from swarmbt.errors import RegistryError, ScenarioError, did_you_mean
 
 
@@ -69,8 +73,20 @@ class Node:
 
     # -- lifecycle -------------------------------------------------------------------------------
 
+    def bind(self, world: WorldInfo) -> None:
+        """Check this node's typed references against ``world``, then run its :meth:`setup`.
+
+        Raises the first wrong reference's ``ScenarioError`` (key path relative to the parameters);
+        the tree loader reports every one of them at once (:func:`swarmbt.bt.refs.reference_errors`).
+        """
+        errors = reference_errors(self.params, world)
+        if errors:
+            raise errors[0]
+        self.setup(world)
+
     def setup(self, world: WorldInfo) -> None:
-        """Check parameters against the scenario; raise ``ScenarioError`` naming the parameter."""
+        """Checks beyond the typed references (``at_most < at_least``) and anything resolved once per
+        scenario; raise ``ScenarioError`` naming the parameter. Runs after every reference checked."""
 
     def blackboard_keys(self) -> dict[str, KeySpec]:
         """Keys this node reads or writes beyond the built-in ones, with dtype and default."""
@@ -99,15 +115,17 @@ class Node:
         """Name, kind, doc and parameters (type, default, description), for ``swarmbt behaviors``."""
         params = []
         for pname, f in cls.Params.model_fields.items():
-            params.append(
-                {
-                    "name": pname,
-                    "type": _type_name(f.annotation),
-                    "default": None if f.is_required() else _jsonable(f.default),
-                    "required": f.is_required(),
-                    "description": f.description or "",
-                }
-            )
+            entry: dict[str, Any] = {
+                "name": pname,
+                "type": _type_name(f.annotation),
+                "default": None if f.is_required() else _jsonable(f.default),
+                "required": f.is_required(),
+                "description": f.description or "",
+            }
+            ref = field_reference(f.annotation, f.metadata)
+            if ref is not None:
+                entry[REF_KEY] = ref.tag
+            params.append(entry)
         return {
             "name": cls.name,
             "kind": cls.kind,
@@ -125,8 +143,16 @@ def _jsonable(value: Any) -> Any:
 
 
 def _type_name(annotation: Any) -> str:
+    """A parameter's type as a person writes it (``list[str] | None``), references shown as ``str``."""
     if annotation is None:
         return "any"
+    origin = get_origin(annotation)
+    if origin is Annotated:
+        return _type_name(get_args(annotation)[0])
+    if origin is Union or origin is types.UnionType:
+        return " | ".join("None" if a is type(None) else _type_name(a) for a in get_args(annotation))
+    if origin is not None and isinstance(origin, type):
+        return f"{origin.__name__}[{', '.join(_type_name(a) for a in get_args(annotation))}]"
     if isinstance(annotation, type):
         return annotation.__name__
     return str(annotation).replace("typing.", "")

@@ -78,7 +78,7 @@ def instantiate_leaves(spec: TreeSpec, *, tree_name: str, world: WorldInfo) -> d
     for pos, node in iter_nodes(spec):
         if isinstance(node, LeafSpec):
             inst = node.node(node.params, stream=leaf_stream(tree_name, pos), path=pos)
-            inst.setup(world)
+            inst.bind(world)
             out[pos] = inst
     return out
 

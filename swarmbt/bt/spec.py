@@ -21,8 +21,9 @@ scalar for the node's ``primary`` parameter, or nothing.
 
 Everything is checked here, when the scenario loads, rather than when a robot first ticks the
 branch: unknown names (with a did-you-mean), parameters (through the node's pydantic ``Params``),
-policies, indices, counts, subtree cycles, and the node's own :meth:`Node.setup` against the
-scenario's signals and roles. Every :class:`~swarmbt.errors.ScenarioError` raised here carries the
+policies, indices, counts, subtree cycles, every typed reference of a node's parameters
+(:mod:`swarmbt.bt.refs`: each wrong role, signal or phase of a leaf reported at once), and the
+node's own :meth:`Node.setup` against the scenario. Every :class:`~swarmbt.errors.ScenarioError` raised here carries the
 key path of the offending value so that the loader can point at its file, line and column.
 
 **Tree parameters** (in the spirit of BehaviorTree.CPP's ports). The top of a named tree is either
@@ -60,6 +61,7 @@ from typing import Any, Literal
 from pydantic import ValidationError
 
 from swarmbt.bt.node import REGISTRY, Node, NodeParams, Registry, WorldInfo
+from swarmbt.bt.refs import reference_errors
 from swarmbt.errors import ScenarioError, did_you_mean, format_key_path
 
 KeyPath = tuple[str | int, ...]
@@ -861,6 +863,11 @@ class _Parser:
         params = self.params(cls, name, raw, where)
         if self.world is None:
             return LeafSpec(cls, params, label, path)
+        wrong = reference_errors(params, self.world)
+        if wrong:
+            from swarmbt.scenario.explain import combine
+
+            raise combine([ScenarioError(e.message, where(tuple(e.path)), e.location, e.hint) for e in wrong])
         try:
             cls(params).setup(self.world)
         except ScenarioError as exc:

@@ -1,12 +1,12 @@
 """What a tree needs from a scenario: the signals (of which kind) and the roles its nodes name.
 
-A node says what it needs only by refusing a scenario that lacks it -- :meth:`Node.setup` raises
-``ScenarioError`` naming the parameter -- and node authors should not have to declare it a second
-time, where it could drift. So the needs are found by asking the node: each leaf is set up against
-small made-up worlds whose signals and roles are the text values of its own (validated) parameters.
-The first world it accepts says which kind each signal must be; a name is *needed* when the node
-refuses that world without it. A leaf that accepts no such world (it wants something else, say a
-phase) contributes nothing rather than something wrong.
+A node says what it needs only by refusing a scenario that lacks it -- :meth:`Node.bind` (its
+typed references, then its ``setup``) raises ``ScenarioError`` naming the parameter -- and node
+authors should not have to declare it a second time, where it could drift. So the needs are found
+by asking the node: each leaf is bound to small made-up worlds whose signals and roles are the
+text values of its own (validated) parameters. The first world it accepts says which kind each
+signal must be; a name is *needed* when the node refuses that world without it. A leaf that accepts
+no such world (it wants something else) contributes nothing rather than something wrong.
 
 Used for two things: ``swarmbt trees`` lists what each library tree needs, and when a phase's
 library tree fails to load the checks report the missing signal or role at the user's phase,
@@ -71,7 +71,7 @@ def leaf_needs(node: type[Node], params: NodeParams) -> tuple[dict[str, tuple[st
             signals=signals, roles=roles, robots=_PROBE_ROBOTS, pullers=_PROBE_PULLERS, phases=tuple(names)
         )
         try:
-            node(params).setup(world)
+            node(params).bind(world)
         except Exception:  # a node may refuse a made-up world in any way; refusing is all that counts
             return False
         return True
