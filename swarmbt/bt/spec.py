@@ -61,7 +61,7 @@ from typing import Any, Literal
 from pydantic import ValidationError
 
 from swarmbt.bt.node import REGISTRY, Node, NodeParams, Registry, WorldInfo
-from swarmbt.bt.refs import reference_errors
+from swarmbt.bt.refs import REF_KEY, reference_errors, references
 from swarmbt.errors import ScenarioError, did_you_mean, format_key_path
 
 KeyPath = tuple[str | int, ...]
@@ -176,7 +176,8 @@ TreeSpec = LeafSpec | CompositeSpec | DecoratorSpec
 class TreeParam:
     """A parameter declared under a tree's ``params:``: its type, its default and what it means.
 
-    ``tree`` is the tree that declares it and ``path`` the key path of its declaration.
+    ``tree`` is the tree that declares it and ``path`` the key path of its declaration; ``ref`` what
+    a text parameter names when some node takes it as a typed reference (``signal:gradient``).
     """
 
     name: str
@@ -185,10 +186,15 @@ class TreeParam:
     description: str
     tree: str
     path: KeyPath
+    ref: str | None = None
 
     def describe(self) -> dict[str, Any]:
-        """``{"type", "default", "description"}``, as ``swarmbt trees --json`` prints it."""
-        return {"type": self.type, "default": self.default, "description": self.description}
+        """``{"type", "default", "description"}``, as ``swarmbt trees --json`` prints it, with
+        ``"x-swarmbt-ref"`` for a parameter a node takes as a reference."""
+        out: dict[str, Any] = {"type": self.type, "default": self.default, "description": self.description}
+        if self.ref is not None:
+            out[REF_KEY] = self.ref
+        return out
 
 
 @dataclass(frozen=True)
@@ -452,6 +458,8 @@ class _Parser:
         self._exposed: list[set[str]] = []
         # where a $NAME was replaced by a value set from outside: the parameter and where it was set
         self.sites: dict[KeyPath, tuple[TreeParam, KeyPath]] = {}
+        # where every $NAME was replaced, set from outside or not: to learn what a text parameter names
+        self.uses: dict[KeyPath, TreeParam] = {}
 
     # trees and their parameters -------------------------------------------------------------------
 
@@ -538,6 +546,7 @@ class _Parser:
                 hint=did_you_mean(pname, declared),
             )
         param = declared[pname]
+        self.uses[path] = param
         assert self.scope is not None
         given = self.scope.bound.get(pname)
         if given is None:
@@ -861,6 +870,7 @@ class _Parser:
             return (*vpath, *loc)
 
         params = self.params(cls, name, raw, where)
+        self.note_references(params, where)
         if self.world is None:
             return LeafSpec(cls, params, label, path)
         wrong = reference_errors(params, self.world)
@@ -874,6 +884,17 @@ class _Parser:
             # The node names the parameter relative to its params; anchor it in the document.
             raise ScenarioError(exc.message, where(tuple(exc.path)), exc.location, exc.hint) from None
         return LeafSpec(cls, params, label, path)
+
+    def note_references(self, params: NodeParams, where: Callable[[tuple[str | int, ...]], KeyPath]) -> None:
+        """Record on each tree parameter that fills a typed reference what it must name (the first
+        such use wins), so ``swarmbt trees --json`` can say so."""
+        for ref, _name, loc in references(params):
+            param = self.uses.get(where(loc))
+            if param is None:
+                continue
+            known = self.declared.get(param.name)
+            if known is not None and known.ref is None:
+                self.declared[param.name] = replace(known, ref=ref.tag)
 
     @staticmethod
     def params(
