@@ -470,7 +470,7 @@ def test_docs_worked_example_runs() -> None:
     assert len(blocks) >= 2
     namespace: dict[str, Any] = {"__name__": "docs_example"}
     for block in blocks:
-        exec(compile(block, str(DOCS), "exec"), namespace)
+        exec(compile(block, str(DOCS), "exec", dont_inherit=True), namespace)  # as written: no future imports
     for name, fn in list(namespace.items()):
         if name.startswith("test_") and callable(fn):
             fn()
