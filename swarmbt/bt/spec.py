@@ -23,8 +23,9 @@ Everything is checked here, when the scenario loads, rather than when a robot fi
 branch: unknown names (with a did-you-mean), parameters (through the node's pydantic ``Params``),
 policies, indices, counts, subtree cycles, every typed reference of a node's parameters
 (:mod:`swarmbt.bt.refs`: each wrong role, signal or phase of a leaf reported at once), and the
-node's own :meth:`Node.setup` against the scenario. Every :class:`~swarmbt.errors.ScenarioError` raised here carries the
-key path of the offending value so that the loader can point at its file, line and column.
+node's own :meth:`Node.setup` against the scenario. Every :class:`~swarmbt.errors.ScenarioError`
+raised here carries the key path of the offending value so that the loader can point at its file,
+line and column.
 
 **Tree parameters** (in the spirit of BehaviorTree.CPP's ports). The top of a named tree is either
 its root node, or a *definition* that declares typed parameters with defaults::
@@ -300,7 +301,7 @@ def parse_tree(
     ``path`` is the key path of ``data`` in the scenario document; ``resolve(name, path)`` returns
     ``(data, key_path)`` of a named subtree or raises ``ScenarioError``. ``data`` may be a root node
     or a tree definition (``{description, params, root}``), whose parameters then take their
-    defaults. With ``world`` None the nodes' own :meth:`Node.setup` checks are skipped: what
+    defaults. With ``world`` None the reference checks and the nodes' own ``setup`` are skipped: what
     ``swarmbt trees`` does to describe a tree without a scenario. Raises ``ScenarioError`` with the
     key path of the first offending value.
     """
