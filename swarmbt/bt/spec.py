@@ -63,7 +63,7 @@ from pydantic import ValidationError
 
 from swarmbt.bt.node import REGISTRY, Node, NodeParams, Registry, WorldInfo
 from swarmbt.bt.refs import REF_KEY, reference_errors, references
-from swarmbt.errors import ScenarioError, did_you_mean, format_key_path
+from swarmbt.errors import ScenarioError, ScenarioErrors, combine, did_you_mean, format_key_path
 
 KeyPath = tuple[str | int, ...]
 
@@ -559,8 +559,6 @@ class _Parser:
     def moved(self, exc: ScenarioError) -> ScenarioError:
         """``exc`` moved to where the user set the value it complains about, if it is one (each of
         several errors on its own)."""
-        from swarmbt.scenario.explain import ScenarioErrors, combine
-
         if isinstance(exc, ScenarioErrors):
             return combine([self.moved(e) for e in exc.errors])
         error_path = tuple(exc.path)
@@ -709,8 +707,6 @@ class _Parser:
     def children(self, raw: list[Any], path: KeyPath, chain: tuple[str, ...]) -> tuple[TreeSpec, ...]:
         """Every child parsed; the errors of all of them reported together, so a tree with a bad
         parameter in three nodes is fixed in one pass, not three."""
-        from swarmbt.scenario.explain import combine
-
         out: list[TreeSpec] = []
         errors: list[ScenarioError] = []
         for i, child in enumerate(raw):
@@ -876,8 +872,6 @@ class _Parser:
             return LeafSpec(cls, params, label, path)
         wrong = reference_errors(params, self.world)
         if wrong:
-            from swarmbt.scenario.explain import combine
-
             raise combine([ScenarioError(e.message, where(tuple(e.path)), e.location, e.hint) for e in wrong])
         try:
             cls(params).setup(self.world)
