@@ -28,11 +28,10 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, TickContext, all_rows, read_rows
-from swarmbt.bt.node import Node, NodeParams, register
+from swarmbt.bt.context import all_rows
 from swarmbt.kernels.relative import relative_neighbourhood
 from swarmbt.neighbourhood import Heard
+from swarmbt.nodes import IndexArray, Node, NodeParams, TickContext, read_rows, register, status
 
 from ._util import spring
 
