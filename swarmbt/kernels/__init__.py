@@ -11,7 +11,7 @@ write and compile a kernel of one's own with the same rules.
 
 from __future__ import annotations
 
-from swarmbt.kernels._compile import ENV, MODE, compiled
+from swarmbt.kernels._compile import ENV, MODE, compiled, reference_kernels, use_reference
 from swarmbt.kernels.clock import clock_force
 from swarmbt.kernels.search import neighbour_pairs
 from swarmbt.kernels.springs import pair_sums, spring_sums, spring_terms
@@ -24,7 +24,9 @@ __all__ = [
     "compiled",
     "neighbour_pairs",
     "pair_sums",
+    "reference_kernels",
     "spring_sums",
     "spring_terms",
     "steer",
+    "use_reference",
 ]

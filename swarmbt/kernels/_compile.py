@@ -26,8 +26,11 @@ speed differs.
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import os
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -70,13 +73,50 @@ def compiled(function: F) -> F:
     return numba.jit(**JIT_OPTIONS)(function)
 
 
+_local = threading.local()
+
+
+def use_reference() -> bool:
+    """Whether kernels called now run their plain references: :data:`MODE` is ``reference``, or the
+    calling thread is inside :func:`reference_kernels`."""
+    return MODE == "reference" or getattr(_local, "depth", 0) > 0
+
+
+@contextlib.contextmanager
+def reference_kernels() -> Iterator[None]:
+    """Run every kernel called inside this block (on this thread) as its plain reference.
+
+    The py_trees executor ticks its trees inside it: the oracle runs the per-robot code a reader
+    checks, the batched executor the compiled twins, and the tests that the two executors agree
+    hold the twins to the references on whole scenarios too.
+    """
+    _local.depth = getattr(_local, "depth", 0) + 1
+    try:
+        yield
+    finally:
+        _local.depth -= 1
+
+
 def choose(reference: F, twin: F) -> F:
-    """The version of a kernel this process runs: ``twin`` unless :data:`MODE` is ``reference``.
+    """The public kernel: ``twin``, or ``reference`` where :func:`use_reference` says so.
 
     A kernel module ends with ``name = choose(name_reference, _name_compiled)``; the reference
-    stays importable under its own name, for tests and for readers.
+    stays importable under its own name, for tests and for readers. With ``SWARMBT_KERNELS=reference``
+    the reference itself is returned; otherwise a small dispatcher that asks :func:`use_reference`
+    at each call (a thread-local read).
     """
-    return reference if MODE == "reference" else twin
+    if MODE == "reference":
+        return reference
+
+    @functools.wraps(reference)
+    def kernel(*args: Any, **kwargs: Any) -> Any:
+        if getattr(_local, "depth", 0) > 0:
+            return reference(*args, **kwargs)
+        return twin(*args, **kwargs)
+
+    kernel.reference = reference  # type: ignore[attr-defined]
+    kernel.twin = twin  # type: ignore[attr-defined]
+    return kernel  # type: ignore[return-value]
 
 
-__all__ = ["CHOICES", "ENV", "JIT_OPTIONS", "MODE", "choose", "compiled"]
+__all__ = ["CHOICES", "ENV", "JIT_OPTIONS", "MODE", "choose", "compiled", "reference_kernels", "use_reference"]
