@@ -750,9 +750,13 @@ def _switch_table(scenario: str, entries: list[SwitchSynchrony]) -> Table:
     table = Table(
         title=f"{scenario}: switch synchrony",
         caption="worlds: runs that took the switch, of the runs with switches recorded; spread: steps from "
-        "the first to the last robot taking it (95th percentile: nearest rank); left robots behind: worlds "
-        "ending with robots still in the old phase; split network: worlds whose radio network was in "
-        f"several parts when the first robot switched (in brackets: of those slower than {SYNC_STEPS} steps)",
+        "the first to the last robot taking it (95th percentile: nearest rank); contact latency: per world, "
+        "the most steps a robot took from its first radio path to a switched robot to its own switch, "
+        "median / 95th percentile over the worlds; never contacted: worlds with robots no such path ever "
+        f"reached (in brackets: of those slower than {SYNC_STEPS} steps; docs/synchrony.md); ≤ {SYNC_STEPS} or "
+        f"unreached: the share of those worlds that switched within {SYNC_STEPS} steps or were slower with such "
+        "robots; left behind: worlds ending with robots still in the old phase; split network: worlds whose "
+        "radio network was in several parts at the step the first robot switched (in brackets: of the slower ones)",
     )
     for header, justify in (
         ("switch", "left"),
@@ -763,11 +767,13 @@ def _switch_table(scenario: str, entries: list[SwitchSynchrony]) -> Table:
         ("95th pct spread", "right"),
         (f"spread ≤ {SYNC_STEPS}", "right"),
         (f"spread ≤ {LOOSE_SYNC_STEPS}", "right"),
-        (f"≤ {SYNC_STEPS} or split", "right"),
-        ("left robots behind", "right"),
+        ("contact latency", "right"),
+        ("never contacted", "right"),
+        (f"≤ {SYNC_STEPS} or unreached", "right"),
+        ("left behind", "right"),
         ("split network", "right"),
     ):
-        table.add_column(header, justify=justify)  # type: ignore[arg-type]
+        table.add_column(header, justify=justify, no_wrap=header == "switch")  # type: ignore[arg-type]
     kind: tuple[str, str] | None = None
     for e in entries:
         label = ""
@@ -785,12 +791,21 @@ def _switch_table(scenario: str, entries: list[SwitchSynchrony]) -> Table:
             "—" if e.p95_spread is None else str(e.p95_spread),
             _pct(e.share_within),
             _pct(e.share_within_loose),
-            _pct(e.share_explained),
+            _latency(e),
+            f"{e.unreached_worlds} ({e.late_unreached_worlds})" if e.contact_worlds else "—",
+            _pct(e.share_unreached),
             str(e.left_behind_worlds),
             f"{e.split_worlds} ({e.late_split_worlds})",
             style="bold" if e.food_distance is None else None,
         )
     return table
+
+
+def _latency(e: SwitchSynchrony) -> str:
+    """``median / p95`` of the worlds' contact latencies ("—" where none was measured)."""
+    if e.median_latency is None or e.p95_latency is None:
+        return "—"
+    return f"{e.median_latency:g} / {e.p95_latency}"
 
 
 def _phases(st: Stats) -> str:

@@ -349,6 +349,7 @@ class Simulation:
         # 8. record
         self.step_count = t
         self.end_step[self.active] = t
+        self.metrics.contacts.observe(t, lambda: radio.neighbourhood.links, self.bb["phase"], working, self.active)
         if quiet:
             changed = (self.bb["role"] != role_before) | (self.bb["phase"] != phase_before)
             self.quiet_since[changed.reshape(self.worlds, self.n).any(axis=1) & self.active] = t

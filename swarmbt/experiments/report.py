@@ -238,6 +238,14 @@ class SwitchSynchrony:
     ``late_split_worlds`` those of the worlds slower than :data:`SYNC_STEPS` that were split: a
     signal cannot reach a robot it has no radio path to, so only those late worlds are explained
     by the network.
+
+    The split is a snapshot of one step; the figures that explain a slow switch are the contact
+    ones (:mod:`swarmbt.world.synchrony`), over the ``contact_worlds`` whose switch recorded them
+    (runs made before swarmbt measured them have none and are left out of these figures only):
+    ``median_latency`` and ``p95_latency`` are the median and nearest-rank 95th percentile over
+    those worlds of each world's ``contact_latency.max`` (its slowest robot from first radio path
+    to switch), ``unreached_worlds`` counts the worlds with robots ``never_contacted`` and
+    ``late_unreached_worlds`` those of them slower than :data:`SYNC_STEPS`.
     """
 
     scenario: str
@@ -254,6 +262,13 @@ class SwitchSynchrony:
     late_split_worlds: int = 0
     within_loose: int = 0
     """Worlds whose spread was at most :data:`LOOSE_SYNC_STEPS`."""
+    contact_worlds: int = 0
+    median_latency: float | None = None
+    p95_latency: int | None = None
+    unreached_worlds: int = 0
+    late_unreached_worlds: int = 0
+    contact_within: int = 0
+    """Of the ``contact_worlds``, those whose spread was at most :data:`SYNC_STEPS`."""
 
     @property
     def share_within(self) -> float | None:
@@ -274,6 +289,14 @@ class SwitchSynchrony:
         """
         return (self.within + self.late_split_worlds) / self.worlds if self.worlds else None
 
+    @property
+    def share_unreached(self) -> float | None:
+        """The share of the worlds with contact figures within :data:`SYNC_STEPS`, or slower with a
+        robot no radio path from a switched robot ever reached (``never_contacted``)."""
+        if not self.contact_worlds:
+            return None
+        return (self.contact_within + self.late_unreached_worlds) / self.contact_worlds
+
     @classmethod
     def of(
         cls, scenario: str, source: str, target: str, food_distance: float | None, rows: Sequence[RunRow]
@@ -285,6 +308,9 @@ class SwitchSynchrony:
             if s.get("from") == source and s.get("to") == target
         ]
         spreads = [int(s["spread"]) for s in taken]
+        measured = [s for s in taken if isinstance(s.get("contact_latency"), dict)]
+        slowest = [int(s["contact_latency"]["max"]) for s in measured if s["contact_latency"].get("max") is not None]
+        unreached = [s for s in measured if int(s.get("never_contacted") or 0) > 0]
         return cls(
             scenario=scenario,
             source=source,
@@ -301,6 +327,12 @@ class SwitchSynchrony:
             late_split_worlds=sum(
                 1 for s in taken if int(s.get("components") or 1) > 1 and int(s["spread"]) > SYNC_STEPS
             ),
+            contact_worlds=len(measured),
+            median_latency=median(slowest),
+            p95_latency=nearest_rank(slowest, 95),
+            unreached_worlds=len(unreached),
+            late_unreached_worlds=sum(1 for s in unreached if int(s["spread"]) > SYNC_STEPS),
+            contact_within=sum(1 for s in measured if int(s["spread"]) <= SYNC_STEPS),
         )
 
     def to_json(self) -> dict[str, Any]:
@@ -321,6 +353,12 @@ class SwitchSynchrony:
             "left_behind_worlds": self.left_behind_worlds,
             "split_worlds": self.split_worlds,
             "late_split_worlds": self.late_split_worlds,
+            "contact_worlds": self.contact_worlds,
+            "median_latency": self.median_latency,
+            "p95_latency": self.p95_latency,
+            "unreached_worlds": self.unreached_worlds,
+            "late_unreached_worlds": self.late_unreached_worlds,
+            "share_within_20_or_unreached": self.share_unreached,
         }
 
 

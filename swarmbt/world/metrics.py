@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt.world.neighbours import Neighbours
+from swarmbt.world.synchrony import ContactFigures, ContactTracker
 
 
 @dataclass
@@ -52,6 +53,9 @@ class SwitchStats:
     left_behind: int
     components: int
     occurrence: int = 0
+    contact: ContactFigures | None = None
+    """How long the radio took to carry the switch (``contact_latency``, ``never_contacted``:
+    :mod:`swarmbt.world.synchrony`)."""
 
     @property
     def spread(self) -> int:
@@ -60,7 +64,8 @@ class SwitchStats:
     def to_json(self) -> dict[str, Any]:
         return {"from": self.source, "to": self.target, "first": self.first, "last": self.last,
                 "spread": self.spread, "robots": self.robots, "left_behind": self.left_behind,
-                "components": self.components, "occurrence": self.occurrence}
+                "components": self.components, "occurrence": self.occurrence,
+                **(self.contact.to_json() if self.contact is not None else {})}
 
 
 class Metrics:
@@ -89,6 +94,9 @@ class Metrics:
         self._open: list[dict[tuple[int, int], int]] = [{} for _ in range(worlds)]
         self.changes = np.zeros((worlds, n), dtype=np.int64)
         """Phase switches each robot made."""
+        self.contacts = ContactTracker(worlds, n)
+        """Each occurrence's contact latency (:mod:`swarmbt.world.synchrony`); the simulation
+        calls its ``observe`` every step."""
 
     def observe_food(
         self, step: int, at_food: NDArray[np.bool_], phase: NDArray[np.int16], active: NDArray[np.bool_]
@@ -130,17 +138,21 @@ class Metrics:
         """Robot ``r`` of world ``w`` switched ``o`` → ``p``: join the pair's open occurrence or
         open a new one, and close the reverse pair's."""
         open_ = self._open[w]
-        open_.pop((p, o), None)
+        closed = open_.pop((p, o), None)
+        if closed is not None:
+            self.contacts.closed(w, closed)
         k = open_.get((o, p))
         if k is None:
             comps = (int(self.switch_components[w, o, p]) if self.switch_last[w, o, p] == step
                      and self.switch_first[w, o, p] == step else radio_components(_world_links(heard, w, self.n)))
             self.occurrences[w].append([o, p, step, step, {r}, comps])
             open_[(o, p)] = len(self.occurrences[w]) - 1
+            self.contacts.opened(w, open_[(o, p)], o, step)
         else:
             occ = self.occurrences[w][k]
             occ[3] = step
             occ[4].add(r)
+        self.contacts.joined(w, open_[(o, p)], r, step)
 
     def switch_stats(self, w: int, final_phase: NDArray[np.int16]) -> list[SwitchStats]:
         """World ``w``'s colony switches that happened, one per occurrence (:class:`SwitchStats`),
@@ -157,7 +169,7 @@ class Metrics:
             SwitchStats(
                 self.phases[occs[k][0]], self.phases[occs[k][1]], int(occs[k][2]), int(occs[k][3]),
                 len(occs[k][4]), int(np.count_nonzero(final_phase == occs[k][0])), int(occs[k][5]),
-                index[k],
+                index[k], self.contacts.figures(w, k),
             )
             for k in order
         ]

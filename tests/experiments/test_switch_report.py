@@ -21,10 +21,16 @@ DISTANCE = "world.food.distance"
 
 
 def switch(
-    source: str, target: str, first: int, spread: int, *, robots: int = 20, left: int = 0, parts: int = 1
+    source: str, target: str, first: int, spread: int, *, robots: int = 20, left: int = 0, parts: int = 1,
+    slowest: int | None = None, never: int = 0,
 ) -> dict[str, Any]:
-    return {"from": source, "to": target, "first": first, "last": first + spread, "spread": spread,
-            "robots": robots, "left_behind": left, "components": parts}
+    """One ``switches`` entry; ``slowest`` gives it contact figures (its latency's max), as recorded
+    since they were measured."""
+    entry = {"from": source, "to": target, "first": first, "last": first + spread, "spread": spread,
+             "robots": robots, "left_behind": left, "components": parts}
+    if slowest is not None:
+        entry |= {"contact_latency": {"median": 0.0, "p95": slowest, "max": slowest}, "never_contacted": never}
+    return entry
 
 
 def run(seed: int, distance: float, switches: list[dict[str, Any]] | None, *, scenario: str = "adaptive") -> RunRow:
@@ -33,17 +39,18 @@ def run(seed: int, distance: float, switches: list[dict[str, Any]] | None, *, sc
                    food_distance=distance, seed=seed, switches=switches)
 
 
-def g2s(first: int, spread: int, *, left: int = 0, parts: int = 1) -> dict[str, Any]:
-    return switch("gradient", "sweeper", first, spread, left=left, parts=parts)
+def g2s(first: int, spread: int, *, left: int = 0, parts: int = 1, slowest: int | None = None,
+        never: int = 0) -> dict[str, Any]:
+    return switch("gradient", "sweeper", first, spread, left=left, parts=parts, slowest=slowest, never=never)
 
 
 KNOWN = [
     # adaptive at 1 m: five worlds switch to the sweeper (spreads 0, 5, 20, 21, 100), one does not,
-    # and one run has no switches recorded
-    run(0, 1.0, [g2s(70, 0)]),
-    run(1, 1.0, [g2s(80, 5)]),
-    run(2, 1.0, [g2s(90, 20, left=2)]),
-    run(3, 1.0, [g2s(60, 21, parts=2)]),
+    # and one run has no switches recorded; all but the 100-step one have contact figures
+    run(0, 1.0, [g2s(70, 0, slowest=0)]),
+    run(1, 1.0, [g2s(80, 5, slowest=4)]),
+    run(2, 1.0, [g2s(90, 20, left=2, slowest=12, never=2)]),
+    run(3, 1.0, [g2s(60, 21, parts=2, slowest=3, never=1)]),
     run(4, 1.0, [g2s(75, 100, left=7)]),
     run(5, 1.0, []),
     run(6, 1.0, None),
@@ -168,7 +175,8 @@ def test_synchrony_of_known_spreads() -> None:
     ]  # gradient never switches: no entry
     keys = {"scenario", "from", "to", "food_distance", "recorded", "worlds", "median_spread", "p95_spread",
             "within_20", "share_within_20", "left_behind_worlds", "split_worlds", "late_split_worlds",
-            "within_30", "share_within_30", "share_within_20_or_split"}
+            "within_30", "share_within_30", "share_within_20_or_split", "contact_worlds", "median_latency",
+            "p95_latency", "unreached_worlds", "late_unreached_worlds", "share_within_20_or_unreached"}
     assert all(set(e) == keys for e in doc["switches"])
 
     near = entry(doc, "adaptive", "gradient", "sweeper", 1.0)
@@ -178,10 +186,15 @@ def test_synchrony_of_known_spreads() -> None:
     assert (near["split_worlds"], near["late_split_worlds"]) == (1, 1)  # the 21-step world was split
     assert (near["within_30"], near["share_within_30"]) == (4, 0.8)  # 0 5 20 21 ≤ 30; 100 is not
     assert near["share_within_20_or_split"] == 0.8  # 3 within 20, and the 21-step world was split
+    # contact figures: four worlds (the 100-step one predates them); slowest robots 0 4 12 3
+    assert (near["contact_worlds"], near["median_latency"], near["p95_latency"]) == (4, 3.5, 12)
+    assert (near["unreached_worlds"], near["late_unreached_worlds"]) == (2, 1)  # the 21-step one is late
+    assert near["share_within_20_or_unreached"] == 1.0  # 3 of 4 within 20, the 4th left robots unreached
 
     far = entry(doc, "adaptive", "gradient", "sweeper", 2.0)
     assert (far["recorded"], far["worlds"], far["median_spread"], far["p95_spread"]) == (2, 2, 21.5, 40)
     assert (far["within_20"], far["share_within_20"], far["left_behind_worlds"]) == (1, 0.5, 1)
+    assert (far["contact_worlds"], far["median_latency"], far["share_within_20_or_unreached"]) == (0, None, None)
 
     every = entry(doc, "adaptive", "gradient", "sweeper", None)  # spreads 0 3 5 20 21 40 100
     assert (every["recorded"], every["worlds"], every["median_spread"], every["p95_spread"]) == (8, 7, 20, 100)
@@ -207,11 +220,13 @@ def test_report_prints_one_synchrony_table_per_switching_algorithm(known_db: Pat
     assert "adaptive: switch synchrony" in text and "gradient: switch synchrony" not in text
     assert "gradient → sweeper" in text and "sweeper → random_walk" in text
     assert "95th pct spread" in text and "spread ≤ 20" in text and "spread ≤ 30" in text
-    assert "≤ 20 or split" in text
-    rows = [cells(line) for line in text.splitlines() if len(cells(line)) == 11]
-    assert rows[0] == ["gradient → sweeper", "1", "5", "6", "20", "100", "60%", "80%", "80%", "2", "1 (1)"]
-    assert rows[2] == ["", "all", "7", "8", "20", "100", "57%", "71%", "71%", "3", "2 (1)"]
-    assert rows[3] == ["sweeper → random_walk", "1", "0", "6", "—", "—", "—", "—", "—", "0", "0 (0)"]
+    assert "contact latency" in text and "never contacted" in text
+    rows = [cells(line) for line in text.splitlines() if len(cells(line)) == 13]
+    assert rows[0] == ["gradient → sweeper", "1", "5", "6", "20", "100", "60%", "80%", "3.5 / 12", "2 (1)",
+                       "100%", "2", "1 (1)"]
+    assert rows[1][8:11] == ["—", "—", "—"]  # at 2 m no switch has contact figures
+    assert rows[2] == ["", "all", "7", "8", "20", "100", "57%", "71%", "3.5 / 12", "2 (1)", "100%", "3", "2 (1)"]
+    assert rows[3] == ["sweeper → random_walk", "1", "0", "6", "—", "—", "—", "—", "—", "—", "—", "0", "0 (0)"]
     assert len(rows) == 6
     assert "switch synchrony: not recorded for 1 run (made before swarmbt recorded switches)" in text
 

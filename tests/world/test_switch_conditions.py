@@ -96,7 +96,9 @@ def test_switch_stats_count_the_robots_left_behind() -> None:
     _, sim = _switch_steps(_scenario({"signal": "mark", "above": 0}), steps=20)
     (switch,) = sim.metrics.switch_stats(0, sim.bb["phase"][:ROBOTS])
     assert switch.to_json() == {"from": "a", "to": "b", "first": 1, "last": 1, "spread": 0,
-                                "robots": PULLERS, "left_behind": ROBOTS - PULLERS, "components": 1, "occurrence": 0}
+                                "robots": PULLERS, "left_behind": ROBOTS - PULLERS, "components": 1, "occurrence": 0,
+                                # the pullers switched first; the others heard them at once, and stayed
+                                "contact_latency": {"median": 0.0, "p95": 0, "max": 0}, "never_contacted": 0}
 
 
 def test_no_switch_no_switch_stats() -> None:
