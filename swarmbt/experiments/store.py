@@ -42,7 +42,10 @@ after a strike, :attr:`RunResult.settling`) are additive in exactly the same way
 ``steps``, :attr:`RunResult.stopped_by`) and ``food`` (JSON: one ``{source, found, returned,
 units_left}`` per food source, :attr:`RunResult.food`). Each entry of ``switches`` is one occurrence
 of a switch, with its ``occurrence`` index (entries recorded before occurrences were counted have
-none: read it as 0).
+none: read it as 0), and its ``contact_latency`` (``{median, p95, max}``) and ``never_contacted``
+(:mod:`swarmbt.world.synchrony`), kept in the entry's JSON with no column of their own. Entries
+recorded before those were measured have neither key: read them as not measured (not as 0), as the
+report does (its ``contact_worlds``); nothing needs rewriting in an older database.
 
 The ``series`` table (a sweep's optional time series, ``series: {every: K}``) holds one row per run
 that has one: ``run`` is the run's ``runs.id``; ``columns`` a JSON list of the series' column names

@@ -210,6 +210,15 @@ def test_synchrony_of_known_spreads() -> None:
     assert (once["worlds"], once["median_spread"], once["p95_spread"], once["share_within_20"]) == (1, 12, 12, 1.0)
 
 
+def test_contact_figures_are_kept_in_the_database_and_older_entries_read_as_not_measured(known_db: Path) -> None:
+    with ResultsStore.open(known_db) as store:
+        stored = {(r.food_distance, r.seed): r.switches for r in store.rows() if r.scenario == "adaptive"}
+    (slow,) = stored[(1.0, 2)] or []
+    assert (slow["contact_latency"], slow["never_contacted"]) == ({"median": 0.0, "p95": 12, "max": 12}, 2)
+    (older,) = stored[(1.0, 4)] or []
+    assert "contact_latency" not in older and "never_contacted" not in older
+
+
 def test_report_prints_one_synchrony_table_per_switching_algorithm(known_db: Path) -> None:
     doc = json.loads(invoke("report", str(known_db), "--json").stdout)
     assert doc["switches"] == build_report(KNOWN).to_json()["switches"]

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
+from swarmbt.experiments.store import ResultsStore, row_from_result
 from swarmbt.scenario.loader import load_scenario_text
 from swarmbt.sim import Simulation
 from swarmbt.testing import NodeHarness
@@ -138,6 +139,18 @@ FLOOD = {
               "raise": {"selector": [{"sequence": ["is_puller", {"steps_in_phase_at_least": 3},
                                                    {"emit_flood": "go"}]}, "hold_position"]}},
 }
+
+
+def test_a_runs_figures_survive_the_results_database(tmp_path: Path) -> None:
+    loaded = load_scenario_text(yaml.safe_dump(FLOOD), filename="flood.yaml", base_dir=Path("."))
+    (result,) = Simulation(loaded.model, loaded.trees, [3]).run()
+    row = row_from_result(result, sweep="s", scenario="flood", scenario_file="flood.yaml", scenario_hash="f" * 64,
+                          grid={}, food_distance=1.0, steps=40, version="test")
+    with ResultsStore.open(tmp_path / "r.sqlite", create=True) as store:
+        store.insert([row])
+        (back,) = store.rows()
+    assert back.switches == result.switches
+    assert all({"contact_latency", "never_contacted"} <= set(s) for s in back.switches) and back.switches
 
 
 def _flood_switches(executor: str, neighbours: str) -> list[list[dict[str, object]]]:
