@@ -25,7 +25,7 @@ first step at which ``i`` had contact while it was still in ``from`` and had not
   ``from``, or the end of the run) that never had contact was left where no path reached it: both
   are counted in ``never_contacted``, not in the latencies.
 
-``contact_latency`` is ``{median, p95, max}`` of the latencies (median as
+``contact_latency`` is ``{median, p95, max}`` of the latencies (:func:`summary`: median as
 :func:`swarmbt.experiments.stats.median`, p95 the nearest rank). Dead robots (``faults``) are left
 out: a robot dead at a step is not waiting for contact at it, so one that died waiting counts in
 neither figure; one that switched and then died keeps its latency.
@@ -40,6 +40,7 @@ same reachability in plain Python, for the tests.
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
@@ -63,14 +64,20 @@ class ContactFigures:
     never_contacted: int
 
     def to_json(self) -> dict[str, Any]:
-        from swarmbt.experiments.stats import median, nearest_rank
+        return {"contact_latency": summary(self.latencies), "never_contacted": self.never_contacted}
 
-        values = list(self.latencies)
-        return {
-            "contact_latency": {"median": median(values), "p95": nearest_rank(values, 95),
-                                "max": max(values) if values else None},
-            "never_contacted": self.never_contacted,
-        }
+
+def summary(values: Iterable[int]) -> dict[str, Any]:
+    """``{median, p95, max}`` of ``values`` (``None`` each for none): the median and nearest-rank
+    percentile of :mod:`swarmbt.experiments.stats`, computed here so that a run does not import
+    the experiments package (a test checks they agree)."""
+    ordered = sorted(values)
+    if not ordered:
+        return {"median": None, "p95": None, "max": None}
+    mid = len(ordered) // 2
+    middle = float(ordered[mid]) if len(ordered) % 2 else (ordered[mid - 1] + ordered[mid]) / 2
+    rank = max(1, math.ceil(95 * len(ordered) / 100))
+    return {"median": middle, "p95": ordered[min(rank, len(ordered)) - 1], "max": ordered[-1]}
 
 
 def figures_of(first: int, switched_at: NDArray[np.int64], contact_at: NDArray[np.int64],

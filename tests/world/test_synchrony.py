@@ -11,13 +11,14 @@ import numpy as np
 import pytest
 import yaml
 
+from swarmbt.experiments.stats import median, nearest_rank
 from swarmbt.experiments.store import ResultsStore, row_from_result
 from swarmbt.scenario.loader import load_scenario_text
 from swarmbt.sim import Simulation
 from swarmbt.testing import NodeHarness
 from swarmbt.world.metrics import Metrics
 from swarmbt.world.neighbours import Neighbours, find_neighbours
-from swarmbt.world.synchrony import reached_from, reached_reference
+from swarmbt.world.synchrony import reached_from, reached_reference, summary
 
 A, B = 0, 1
 ROBOTS = 7
@@ -126,6 +127,14 @@ def test_the_search_agrees_with_the_plain_reference(seed: int) -> None:
     assert set(np.flatnonzero(got).tolist()) == want
     everywhere = reached_reference(links, np.flatnonzero(sources).tolist())
     assert set(np.flatnonzero(reached_from(links, sources)).tolist()) == everywhere
+
+
+def test_the_summary_is_the_reports_median_and_nearest_rank() -> None:
+    rng = np.random.default_rng(1)
+    for size in (1, 2, 3, 19, 20, 21, 40):
+        values = rng.integers(0, 50, size=size).tolist()
+        assert summary(values) == {"median": median(values), "p95": nearest_rank(values, 95), "max": max(values)}
+    assert summary([]) == {"median": None, "p95": None, "max": None}
 
 
 FLOOD = {
