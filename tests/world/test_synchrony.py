@@ -175,3 +175,14 @@ def test_both_executors_and_both_geometries_give_the_same_figures() -> None:
     figures = [(s["contact_latency"], s["never_contacted"]) for world in batched for s in world]
     assert figures and all(f[0]["max"] is not None for f in figures)
     assert any(f[0]["max"] > 0 for f in figures), figures  # lost messages delay some robots
+
+
+def test_dead_robots_are_left_out_and_a_deaf_one_is_never_contacted() -> None:
+    # robots 0-2 die at step 1 and stay in a; robot 3's radio fails: it never hears the flood
+    faults = [{"mode": "complete", "robots": [0, 1, 2], "at": 1}, {"mode": "radio", "robots": [3], "from": 1}]
+    doc = {**FLOOD, "faults": faults, "swarm": {**FLOOD["swarm"], "message_loss": 0.0}}
+    loaded = load_scenario_text(yaml.safe_dump(doc), filename="faults.yaml", base_dir=Path("."))
+    for neighbours in ("dense", "sparse"):
+        (result,) = Simulation(loaded.model, loaded.trees, [3], neighbours=neighbours).run()
+        (switch,) = result.switches
+        assert (switch["robots"], switch["left_behind"], switch["never_contacted"]) == (8, 4, 1), switch
