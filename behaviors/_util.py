@@ -1,4 +1,4 @@
-"""Shared pieces of the node library: parameter checks, statuses, steering, the spring sum.
+"""Shared pieces of the node library: steering and the spring sum.
 
 Every node computes each robot's result from that robot's readings only, and the two executors call
 a node with all rows at once or one row at a time. Nodes read what a robot heard through
@@ -6,22 +6,17 @@ a node with all rows at once or one row at a time. Nodes read what a robot heard
 reductions give a row the same bits however it is batched, and cost time in proportion to the pairs
 heard rather than to robots squared. The helpers here work on those pairs too: :func:`steer_clear`
 looks only at the bodies a robot touches, :func:`spring` sums over the links it is given. The
-relative-neighbourhood test of ``line_spring`` has a module of its own, :mod:`._relative`.
+relative-neighbourhood test of ``line_spring`` is a kernel,
+:func:`swarmbt.kernels.relative.relative_neighbourhood`.
 """
 
 from __future__ import annotations
-
-import threading
-from collections.abc import Iterable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath
-from swarmbt.bt import status
 from swarmbt.bt.context import KeySpec, TickContext, read_rows
-from swarmbt.bt.node import WorldInfo
-from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.neighbourhood import Heard
 
 TWO_PI = np.float64(2.0 * np.pi)
@@ -32,52 +27,6 @@ CLOCK_ANGLE_SPEC = KeySpec(
     0.0,
     "radians the puller's sweep clock has turned since it was last reset (never wrapped)",
 )
-
-
-def require_role(world: WorldInfo, role: str, param: str | tuple[str | int, ...]) -> None:
-    """Raise a ``ScenarioError`` on ``param`` unless ``role`` is one of the scenario's roles."""
-    if role not in world.roles:
-        path = (param,) if isinstance(param, str) else param
-        raise ScenarioError(
-            f"unknown role '{role}' (roles: {', '.join(world.roles)})",
-            path,
-            hint=did_you_mean(role, world.roles),
-        )
-
-
-def require_signal(world: WorldInfo, signal: str, param: str, kinds: Iterable[str]) -> None:
-    """Raise a ``ScenarioError`` on ``param`` unless ``signal`` is declared with one of ``kinds``."""
-    allowed = tuple(kinds)
-    kind = world.signals.get(signal)
-    if kind is None:
-        declared = ", ".join(sorted(world.signals)) or "none"
-        raise ScenarioError(
-            f"unknown signal '{signal}' (declared signals: {declared})",
-            (param,),
-            hint=did_you_mean(signal, world.signals),
-        )
-    if kind not in allowed:
-        same_kind = sorted(name for name, k in world.signals.items() if k in allowed)
-        hint = did_you_mean(signal, same_kind)
-        if hint is None:
-            hint = f"declared {' or '.join(allowed)} signals: {', '.join(same_kind) or 'none'}"
-        raise ScenarioError(
-            f"signal '{signal}' is a {kind}; this node needs a {' or '.join(allowed)}", (param,), hint=hint
-        )
-
-
-def verdict(ok: np.ndarray) -> NDArray[np.int8]:
-    """SUCCESS where ``ok`` is true, FAILURE elsewhere: ``status.from_bool`` in one NumPy call."""
-    if ok.dtype != np.bool_:
-        ok = ok.astype(bool)
-    return np.subtract(status.FAILURE, ok, dtype=np.int8)
-
-
-def constant(code: np.int8, m: int) -> NDArray[np.int8]:
-    """A fresh int8 array of ``m`` copies of the status ``code``."""
-    out = np.empty(m, dtype=np.int8)
-    out.fill(code)
-    return out
 
 
 CONTACT_RADII = 3.0
@@ -201,49 +150,13 @@ def _steer_pairs(
     return np.asarray(heading, dtype=np.float64), np.where(spins, turn, 0)
 
 
-_SCRATCH = threading.local()
-
-
-def scratch(shape: tuple[int, ...], count: int, name: str, dtype: type[np.generic] = np.float64) -> list[np.ndarray]:
-    """``count`` scratch arrays of ``shape`` and ``dtype``, kept per thread under ``name``, each
-    starting on a 64-byte boundary (:func:`aligned_empty`).
-
-    Every caller writes what it reads, so the reuse changes no result; it saves the page faults of
-    fresh arrays of (rows × n) values, which cost as much as the arithmetic on them.
-    """
-    pool: dict[str, list[np.ndarray]] | None = getattr(_SCRATCH, "pool", None)
-    if pool is None:
-        pool = _SCRATCH.pool = {}
-    bufs = pool.get(name)
-    if bufs is None or bufs[0].shape != shape or len(bufs) != count or bufs[0].dtype != dtype:
-        bufs = pool[name] = [aligned_empty(shape, dtype) for _ in range(count)]
-    return bufs
-
-
-_ALIGN = 64  # bytes: a cache line, and the widest vector load
-
-
-def aligned_empty(shape: tuple[int, ...], dtype: type[np.generic] = np.float64) -> np.ndarray:
-    """``np.empty(shape, dtype)`` whose data starts on a 64-byte boundary.
-
-    Large NumPy arrays come from ``mmap`` with their data 16 bytes into a page, so every vector
-    load of a loop over them straddles two cache lines; over the relative search's arrays the
-    aligned ones are about 7 % quicker (measured, NumPy 2.4 on x86-64). Values are unaffected.
-    """
-    item = np.dtype(dtype)
-    nbytes = int(np.prod(shape, dtype=np.int64)) * item.itemsize
-    raw = np.empty(nbytes + _ALIGN, dtype=np.uint8)
-    start = -raw.ctypes.data % _ALIGN
-    return raw[start : start + nbytes].view(item).reshape(shape)
-
-
 def spring(
     ctx: TickContext, heard: Heard, links: NDArray[np.bool_], a: float, b: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Per robot, the sweeper's spring summed over the pairs of ``heard`` where ``links`` holds:
     the sums of k·rel_x and k·rel_y, k = a/r_c − b/r, r_c the radio range (F = a·r/r_c − b·r̂,
-    written as k·r). Sums in :meth:`Heard.sum`'s order, which is ``pmath.row_sums``' over the
-    world's senders. The terms are computed for the links only (a robot keeps a few of the pairs
+    written as k·r). Sums in :meth:`Heard.sum`'s order: each robot's terms one by one in sender
+    order, from +0.0. The terms are computed for the links only (a robot keeps a few of the pairs
     it heard)."""
     kept = heard.where(links)
     k = np.float64(a) / np.float64(ctx.hardware.comm_range) - np.float64(b) / kept.range

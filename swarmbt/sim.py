@@ -17,7 +17,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath
-from swarmbt.allocator import keep_freed_memory
 from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses, TickContext
 from swarmbt.bt.node import WorldInfo
 from swarmbt.bt.runner import EXECUTORS
@@ -43,8 +42,6 @@ if TYPE_CHECKING:
     from swarmbt.bt.spec import TreeSpec
     from swarmbt.scenario.loader import LoadedScenario
 
-LARGE_WORLD = 250
-"""Worlds of more than this many robots are large (:attr:`Simulation.sparse`)."""
 MAX_BATCH = 256  # worlds per batch; larger requests run as several batches (results are identical)
 
 Progress = Callable[[int, int], None]
@@ -187,11 +184,6 @@ class Simulation:
         """Per world: the last step a robot changed role or phase (with ``stop.quiet_for`` only)."""
         # pairs this close are what proximity sensing and the motion governor look at
         self.near_range = 3.5 * scenario.swarm.body_radius + 2.0 * scenario.swarm.max_speed
-        self.sparse = self.n > LARGE_WORLD
-        """Whether these worlds are large, their per-step arrays big enough for the allocator setting
-        below. Every world, whatever its size, hears through the pairs in range."""
-        if self.sparse:
-            keep_freed_memory()  # a large world's arrays, made and freed every step, fault no pages
         self.last_ctx: TickContext | None = None
         self._full_senses: Senses | None = None
         # (headings, their cosines, their sines) of the last step, reused while the headings stand
@@ -329,6 +321,7 @@ class Simulation:
         # 8. record
         self.step_count = t
         self.end_step[self.active] = t
+        self.metrics.contacts.observe(t, lambda: radio.neighbourhood.links, self.bb["phase"], working, self.active)
         if quiet:
             changed = (self.bb["role"] != role_before) | (self.bb["phase"] != phase_before)
             self.quiet_since[changed.reshape(self.worlds, self.n).any(axis=1) & self.active] = t

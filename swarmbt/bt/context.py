@@ -33,7 +33,9 @@ from numpy.typing import NDArray
 from swarmbt import rng
 from swarmbt.errors import RegistryError, SwarmBTError
 from swarmbt.neighbourhood import Heard, Neighbourhood
-from swarmbt.scenario.model import SwarmSpec
+
+if TYPE_CHECKING:
+    from swarmbt.scenario.model import SwarmSpec
 
 if TYPE_CHECKING:
     from swarmbt.world.neighbours import Neighbours

@@ -12,9 +12,11 @@ results the same on every CPU are stated once:
 * no transcendental calls from the compiler's math library (and so no SVML): angles use the
   compiled portable math, :mod:`swarmbt.kernels.pmath`, built from IEEE basic operations only.
 
-Compiled code is cached on disk (``cache=True``). Numba writes the cache beside the source and,
-where the install is read-only, in a user cache directory (``$NUMBA_CACHE_DIR`` if set, else under
-the user's cache home), so pool and Dask workers load a kernel instead of compiling it again.
+Compiled code is cached on disk (``cache=True``), so pool and Dask workers load a kernel instead of
+compiling it again. Numba writes the cache into ``$NUMBA_CACHE_DIR`` whenever that is set; else
+beside the source (the package's ``__pycache__``), and where that cannot be written (a read-only
+install) in the user's cache directory, ``$XDG_CACHE_HOME/numba`` (``~/.cache/numba`` by default).
+``tests/kernels/test_kernel_cache.py`` checks the fallback from a read-only copy of the package.
 
 ``SWARMBT_KERNELS=reference`` in the environment, read once at import, makes every public kernel
 its plain reference: for debugging (a breakpoint inside a kernel, a traceback into NumPy) and for
@@ -24,8 +26,11 @@ speed differs.
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import os
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -65,16 +70,53 @@ def compiled(function: F) -> F:
     """
     import numba
 
-    return numba.jit(**JIT_OPTIONS)(function)  # type: ignore[no-any-return]
+    return numba.jit(**JIT_OPTIONS)(function)
+
+
+_local = threading.local()
+
+
+def use_reference() -> bool:
+    """Whether kernels called now run their plain references: :data:`MODE` is ``reference``, or the
+    calling thread is inside :func:`reference_kernels`."""
+    return MODE == "reference" or getattr(_local, "depth", 0) > 0
+
+
+@contextlib.contextmanager
+def reference_kernels() -> Iterator[None]:
+    """Run every kernel called inside this block (on this thread) as its plain reference.
+
+    The py_trees executor ticks its trees inside it: the oracle runs the per-robot code a reader
+    checks, the batched executor the compiled twins, and the tests that the two executors agree
+    hold the twins to the references on whole scenarios too.
+    """
+    _local.depth = getattr(_local, "depth", 0) + 1
+    try:
+        yield
+    finally:
+        _local.depth -= 1
 
 
 def choose(reference: F, twin: F) -> F:
-    """The version of a kernel this process runs: ``twin`` unless :data:`MODE` is ``reference``.
+    """The public kernel: ``twin``, or ``reference`` where :func:`use_reference` says so.
 
     A kernel module ends with ``name = choose(name_reference, _name_compiled)``; the reference
-    stays importable under its own name, for tests and for readers.
+    stays importable under its own name, for tests and for readers. With ``SWARMBT_KERNELS=reference``
+    the reference itself is returned; otherwise a small dispatcher that asks :func:`use_reference`
+    at each call (a thread-local read).
     """
-    return reference if MODE == "reference" else twin
+    if MODE == "reference":
+        return reference
+
+    @functools.wraps(reference)
+    def kernel(*args: Any, **kwargs: Any) -> Any:
+        if getattr(_local, "depth", 0) > 0:
+            return reference(*args, **kwargs)
+        return twin(*args, **kwargs)
+
+    kernel.reference = reference  # type: ignore[attr-defined]
+    kernel.twin = twin  # type: ignore[attr-defined]
+    return kernel  # type: ignore[return-value]
 
 
-__all__ = ["CHOICES", "ENV", "JIT_OPTIONS", "MODE", "choose", "compiled"]
+__all__ = ["CHOICES", "ENV", "JIT_OPTIONS", "MODE", "choose", "compiled", "reference_kernels", "use_reference"]

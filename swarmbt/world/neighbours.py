@@ -50,10 +50,6 @@ KDTREE_UP_TO = 250
 """``"auto"`` finds the pairs of a batch of up to this many robots (worlds × robots) with the k-d
 tree, of a larger batch with the grid (module docstring). Either gives the same pairs and bits."""
 
-DENSE_UP_TO = 250
-"""No longer read by the world (every world hears through the pairs); kept only while
-``behaviors/_relative.py`` still imports it, and removed with that import."""
-
 _CELL_MARGIN = 1.0 + 2.0**-20  # cells this much wider than the radius: rounding cannot lose a pair
 _MAX_CELLS = 2**20  # cells per axis at most (bounds the keys; wider cells only add candidates)
 _CHUNK = 1 << 16  # candidate pairs examined at a time: bounds the temporary memory of a crowd
