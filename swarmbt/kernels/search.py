@@ -24,7 +24,23 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swarmbt.kernels._compile import choose, compiled
-from swarmbt.world.geometry import _sqrt_at_most
+
+
+def _sqrt_at_most(r: float) -> float:
+    """The largest float ``t`` with ``sqrt(t) <= r``: then ``sqrt(d2) <= r`` exactly when ``d2 <= t``.
+
+    IEEE square roots are correctly rounded and so monotone, which makes the comparison on squares
+    give the same answer, bit for bit, as the comparison on distances, without the square roots.
+    """
+    t = np.float64(r) * np.float64(r)
+    if not np.isfinite(t):
+        return float(t)
+    while (up := np.nextafter(t, np.inf)) != t and np.sqrt(up) <= r:
+        t = up
+    while t > 0 and np.sqrt(t) > r:
+        t = np.nextafter(t, -np.inf)
+    return float(t)
+
 
 F64 = NDArray[np.float64]
 IntArray = NDArray[np.intp]

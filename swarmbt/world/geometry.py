@@ -3,7 +3,8 @@
 Who is near whom is a list of pairs (:mod:`swarmbt.world.neighbours`); this module holds the few
 formulas those pairs are measured with -- a sender's coordinates in its receiver's frame
 (:func:`ahead_of`, :func:`left_of`) and the exact range test on squared distances
-(:func:`_sqrt_at_most`) -- and the near pairs the proximity sensor and the motion governor read.
+(:func:`_sqrt_at_most`, kept with the search kernel, :mod:`swarmbt.kernels.search`) -- and the
+near pairs the proximity sensor and the motion governor read.
 """
 
 from __future__ import annotations
@@ -12,6 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+
+from swarmbt.kernels.search import _sqrt_at_most
+
+__all__ = ["NearPairs", "_sqrt_at_most", "ahead_of", "left_of"]
 
 
 def ahead_of(
@@ -35,22 +40,6 @@ def left_of(
     out = np.multiply(c, dy)
     out -= np.multiply(s, dx)
     return out
-
-
-def _sqrt_at_most(r: float) -> float:
-    """The largest float ``t`` with ``sqrt(t) <= r``: then ``sqrt(d2) <= r`` exactly when ``d2 <= t``.
-
-    IEEE square roots are correctly rounded and so monotone, which makes the comparison on squares
-    give the same answer, bit for bit, as the comparison on distances, without the square roots.
-    """
-    t = np.float64(r) * np.float64(r)
-    if not np.isfinite(t):
-        return float(t)
-    while (up := np.nextafter(t, np.inf)) != t and np.sqrt(up) <= r:
-        t = up
-    while t > 0 and np.sqrt(t) > r:
-        t = np.nextafter(t, -np.inf)
-    return float(t)
 
 
 @dataclass(frozen=True)

@@ -126,7 +126,7 @@ def test_search_gives_find_neighbours_pairs_and_bits() -> None:
         want = _fields(find_neighbours(pos, radius, method="grid"))
         assert _all_same(search.neighbour_pairs_reference(pos, radius), want)
         assert _all_same(search.neighbour_pairs(pos, radius), want)
-        assert _all_same(want, _fields(find_neighbours(pos, radius, method="dense")))
+        assert _all_same(want, _fields(find_neighbours(pos, radius, method="kdtree")))
 
 
 def _crowd(seed: int, robots: int = 7) -> NodeHarness:
