@@ -21,9 +21,11 @@ scalar for the node's ``primary`` parameter, or nothing.
 
 Everything is checked here, when the scenario loads, rather than when a robot first ticks the
 branch: unknown names (with a did-you-mean), parameters (through the node's pydantic ``Params``),
-policies, indices, counts, subtree cycles, and the node's own :meth:`Node.setup` against the
-scenario's signals and roles. Every :class:`~swarmbt.errors.ScenarioError` raised here carries the
-key path of the offending value so that the loader can point at its file, line and column.
+policies, indices, counts, subtree cycles, every typed reference of a node's parameters
+(:mod:`swarmbt.bt.refs`: each wrong role, signal or phase of a leaf reported at once), and the
+node's own :meth:`Node.setup` against the scenario. Every :class:`~swarmbt.errors.ScenarioError`
+raised here carries the key path of the offending value so that the loader can point at its file,
+line and column.
 
 **Tree parameters** (in the spirit of BehaviorTree.CPP's ports). The top of a named tree is either
 its root node, or a *definition* that declares typed parameters with defaults::
@@ -60,6 +62,7 @@ from typing import Any, Literal
 from pydantic import ValidationError
 
 from swarmbt.bt.node import REGISTRY, Node, NodeParams, Registry, WorldInfo
+from swarmbt.bt.refs import REF_KEY, reference_errors, references
 from swarmbt.errors import ScenarioError, ScenarioErrors, combine, did_you_mean, format_key_path
 
 KeyPath = tuple[str | int, ...]
@@ -174,7 +177,8 @@ TreeSpec = LeafSpec | CompositeSpec | DecoratorSpec
 class TreeParam:
     """A parameter declared under a tree's ``params:``: its type, its default and what it means.
 
-    ``tree`` is the tree that declares it and ``path`` the key path of its declaration.
+    ``tree`` is the tree that declares it and ``path`` the key path of its declaration; ``ref`` what
+    a text parameter names when some node takes it as a typed reference (``signal:gradient``).
     """
 
     name: str
@@ -183,10 +187,15 @@ class TreeParam:
     description: str
     tree: str
     path: KeyPath
+    ref: str | None = None
 
     def describe(self) -> dict[str, Any]:
-        """``{"type", "default", "description"}``, as ``swarmbt trees --json`` prints it."""
-        return {"type": self.type, "default": self.default, "description": self.description}
+        """``{"type", "default", "description"}``, as ``swarmbt trees --json`` prints it, with
+        ``"x-swarmbt-ref"`` for a parameter a node takes as a reference."""
+        out: dict[str, Any] = {"type": self.type, "default": self.default, "description": self.description}
+        if self.ref is not None:
+            out[REF_KEY] = self.ref
+        return out
 
 
 @dataclass(frozen=True)
@@ -292,7 +301,7 @@ def parse_tree(
     ``path`` is the key path of ``data`` in the scenario document; ``resolve(name, path)`` returns
     ``(data, key_path)`` of a named subtree or raises ``ScenarioError``. ``data`` may be a root node
     or a tree definition (``{description, params, root}``), whose parameters then take their
-    defaults. With ``world`` None the nodes' own :meth:`Node.setup` checks are skipped: what
+    defaults. With ``world`` None the reference checks and the nodes' own ``setup`` are skipped: what
     ``swarmbt trees`` does to describe a tree without a scenario. Raises ``ScenarioError`` with the
     key path of the first offending value.
     """
@@ -450,6 +459,8 @@ class _Parser:
         self._exposed: list[set[str]] = []
         # where a $NAME was replaced by a value set from outside: the parameter and where it was set
         self.sites: dict[KeyPath, tuple[TreeParam, KeyPath]] = {}
+        # where every $NAME was replaced, set from outside or not: to learn what a text parameter names
+        self.uses: dict[KeyPath, TreeParam] = {}
 
     # trees and their parameters -------------------------------------------------------------------
 
@@ -536,6 +547,7 @@ class _Parser:
                 hint=did_you_mean(pname, declared),
             )
         param = declared[pname]
+        self.uses[path] = param
         assert self.scope is not None
         given = self.scope.bound.get(pname)
         if given is None:
@@ -855,14 +867,29 @@ class _Parser:
             return (*vpath, *loc)
 
         params = self.params(cls, name, raw, where)
+        self.note_references(params, where)
         if self.world is None:
             return LeafSpec(cls, params, label, path)
+        wrong = reference_errors(params, self.world)
+        if wrong:
+            raise combine([ScenarioError(e.message, where(tuple(e.path)), e.location, e.hint) for e in wrong])
         try:
             cls(params).setup(self.world)
         except ScenarioError as exc:
             # The node names the parameter relative to its params; anchor it in the document.
             raise ScenarioError(exc.message, where(tuple(exc.path)), exc.location, exc.hint) from None
         return LeafSpec(cls, params, label, path)
+
+    def note_references(self, params: NodeParams, where: Callable[[tuple[str | int, ...]], KeyPath]) -> None:
+        """Record on each tree parameter that fills a typed reference what it must name (the first
+        such use wins), so ``swarmbt trees --json`` can say so."""
+        for ref, _name, loc in references(params):
+            param = self.uses.get(where(loc))
+            if param is None:
+                continue
+            known = self.declared.get(param.name)
+            if known is not None and known.ref is None:
+                self.declared[param.name] = replace(known, ref=ref.tag)
 
     @staticmethod
     def params(
