@@ -11,7 +11,8 @@ The reference is the plain all-pairs test, world by world. The compiled twin sor
 robots into a uniform grid of square cells (a counting sort: robots ascending within a cell), at
 least a little wider than the radius and no more than about sqrt(robots) to a side, so there are
 about as many cells as robots whatever the radius; it compares each robot with the robots of its
-own and the eight adjacent cells only, taken in ascending order by merging the nine runs. The
+own and the eight adjacent cells only, and puts the ones in range in ascending order (an
+insertion sort of one robot's few dozen neighbours). The
 exact test above decides, so the grid only proposes candidates (with a margin for the rounding of
 cell coordinates) and the result does not depend on it.
 """
@@ -50,7 +51,11 @@ CELL_MARGIN = 1.0 + 2.0**-20
 """Cells are this much wider than the radius, so rounding cannot put a pair two cells apart."""
 
 
-_TINY = float(np.finfo(np.float64).tiny)
+MIN_CELL = 2.0**-500
+"""Cells are never narrower than this. A pair whose offsets square to below the smallest float
+(``|dx|, |dy|`` under about 2**-537) has ``dx·dx + dy·dy == 0`` and so passes the exact test at
+any radius, 0 included, however far apart it is against the radius: cells at least this wide put
+such a pair in the same or adjacent cells."""
 
 
 def _positions(pos: ArrayLike, radius: float) -> tuple[F64, float]:
@@ -108,8 +113,9 @@ def _search(x: F64, y: F64, worlds: int, n: int, radius: float, limit: float) ->
     found = 0
     cell_of = np.empty(n, dtype=np.intp)
     by_cell = np.empty(n, dtype=np.intp)  # world ids sorted by cell, ascending within a cell
-    lo = np.empty(9, dtype=np.intp)  # the nine cells' runs of by_cell, merged in id order
-    hi = np.empty(9, dtype=np.intp)
+    cell_x = np.empty(n)  # their positions, in that order (the candidates are read in runs)
+    cell_y = np.empty(n)
+    mine = np.empty(64, dtype=np.intp)  # one robot's neighbours (world ids), grown as needed
     for w in range(worlds):
         base = w * n
         m = 0
@@ -133,7 +139,7 @@ def _search(x: F64, y: F64, worlds: int, n: int, radius: float, limit: float) ->
         # about one robot a cell where the radius allows it: cells per axis at most ~sqrt(m)
         side = math.ceil(math.sqrt(float(m)))
         extent = max(x1 - x0, y1 - y0)
-        cell = max(radius * CELL_MARGIN, max(extent / side, _TINY))
+        cell = max(radius * CELL_MARGIN, max(extent / side, MIN_CELL))
         nx = 1
         ny = 1
         if math.isfinite(cell):
@@ -162,39 +168,43 @@ def _search(x: F64, y: F64, worlds: int, n: int, radius: float, limit: float) ->
             fill[k] = counts[k]
         for i in range(n):
             if cell_of[i] >= 0:
-                by_cell[fill[cell_of[i]]] = i
+                at = fill[cell_of[i]]
+                by_cell[at] = i
+                cell_x[at] = x[base + i]
+                cell_y[at] = y[base + i]
                 fill[cell_of[i]] += 1
         for i in range(n):
             row = base + i
             own = cell_of[i]
             if own >= 0:
                 xi, yi = x[row], y[row]
-                runs = 0
+                k = 0  # this robot's pairs, gathered cell by cell, then put in ascending id
                 for up in range(-1, 2):
                     for across in range(-1, 2):
                         key = own + up * wide + across
-                        if counts[key] < counts[key + 1]:
-                            lo[runs] = counts[key]
-                            hi[runs] = counts[key + 1]
-                            runs += 1
-                while True:  # the candidates in ascending id: the least head of the runs
-                    best = -1
-                    for r in range(runs):
-                        if lo[r] < hi[r] and (best < 0 or by_cell[lo[r]] < by_cell[lo[best]]):
-                            best = r
-                    if best < 0:
-                        break
-                    j = by_cell[lo[best]]
-                    lo[best] += 1
-                    if j == i:
-                        continue
-                    dx = x[base + j] - xi
-                    dy = y[base + j] - yi
-                    if dx * dx + dy * dy <= limit:
-                        if found == len(senders):
-                            senders = _grow(senders, found + 1)
-                        senders[found] = base + j
-                        found += 1
+                        for at in range(counts[key], counts[key + 1]):
+                            j = by_cell[at]
+                            if j == i:
+                                continue
+                            dx = cell_x[at] - xi
+                            dy = cell_y[at] - yi
+                            if dx * dx + dy * dy <= limit:
+                                if k == len(mine):
+                                    mine = _grow(mine, k + 1)
+                                mine[k] = j
+                                k += 1
+                for a in range(1, k):  # insertion sort: a few dozen distinct ids
+                    j = mine[a]
+                    b = a - 1
+                    while b >= 0 and mine[b] > j:
+                        mine[b + 1] = mine[b]
+                        b -= 1
+                    mine[b + 1] = j
+                if found + k > len(senders):
+                    senders = _grow(senders, found + k)
+                for a in range(k):
+                    senders[found + a] = base + mine[a]
+                found += k
             indptr[row + 1] = found
     senders = _grow(senders, found)[:found]
     receivers = np.empty(found, dtype=np.intp)
@@ -225,4 +235,4 @@ neighbour_pairs = choose(neighbour_pairs_reference, _neighbour_pairs_compiled)
 """``neighbour_pairs(pos, radius) -> (indptr, receivers, senders, dx, dy, dist)`` for ``pos``
 (worlds, n, 2): :func:`swarmbt.world.neighbours.find_neighbours`' pairs and values, bit for bit."""
 
-__all__ = ["CELL_MARGIN", "neighbour_pairs", "neighbour_pairs_reference"]
+__all__ = ["CELL_MARGIN", "MIN_CELL", "neighbour_pairs", "neighbour_pairs_reference"]

@@ -19,6 +19,12 @@ them to a plain all-pairs reference.
 
 **How the pairs are found** (``benchmarks/neighbours_bench.py``; ``docs/decisions.md``, "Big worlds"):
 
+* ``"kernel"`` -- the compiled neighbour search, :func:`swarmbt.kernels.search.neighbour_pairs`: a
+  cell grid per world, each robot's candidates merged in ascending order, so the pairs come out
+  in their final order without a sort. One call whatever the batch: it replaced the two below as
+  ``"auto"``'s choice at every size (measured side by side in one process, on a shared machine:
+  0.02 against the k-d tree's 0.12 ms for one world of 20 robots, 0.07 against 0.18 ms for 100;
+  about even with the better of the two for 100 worlds of 20 and for one world of 1,000 or 10,000).
 * ``"grid"`` -- a NumPy cell grid: cells a little larger than the radius, robots sorted by (world,
   cell), each robot compared with the robots of its own cell after it and of the four cells ahead of
   it (right; and up-left, up, up-right), so each unordered pair is looked at once. The world is part
@@ -29,7 +35,8 @@ them to a plain all-pairs reference.
   a batch of a few hundred robots or fewer, whose cost is the fixed cost of the grid's NumPy calls
   (measured side by side: 0.11 against 0.17 ms for one world of 20 robots, 0.20 against 0.25 ms
   for one of 100; but 1.2 against 0.83 ms for 100 worlds of 20).
-* ``"auto"`` picks the k-d tree for batches of up to :data:`KDTREE_UP_TO` robots, the grid above.
+* ``"auto"`` is the kernel. The NumPy grid and the k-d tree stay as independent methods the
+  tests hold the kernel to.
 """
 
 from __future__ import annotations
@@ -40,15 +47,12 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt.kernels.search import MIN_CELL, neighbour_pairs
 from swarmbt.world.geometry import NearPairs, _sqrt_at_most, ahead_of, left_of
 
 IntArray = NDArray[np.intp]
 F64 = NDArray[np.float64]
-Method = Literal["auto", "grid", "kdtree"]
-
-KDTREE_UP_TO = 250
-"""``"auto"`` finds the pairs of a batch of up to this many robots (worlds × robots) with the k-d
-tree, of a larger batch with the grid (module docstring). Either gives the same pairs and bits."""
+Method = Literal["auto", "kernel", "grid", "kdtree"]
 
 _CELL_MARGIN = 1.0 + 2.0**-20  # cells this much wider than the radius: rounding cannot lose a pair
 _MAX_CELLS = 2**20  # cells per axis at most (bounds the keys; wider cells only add candidates)
@@ -218,14 +222,21 @@ def find_neighbours(pos: F64, radius: float, *, method: Method = "auto") -> Neig
         raise ValueError(f"radius must be at least 0, got {radius}")
     if not np.isfinite(radius):
         raise ValueError(f"radius must be finite, got {radius}")
-    worlds, n, _ = pos.shape
-    if method == "auto":
-        method = "kdtree" if worlds * n <= KDTREE_UP_TO else "grid"
+    if method in ("auto", "kernel"):
+        return _kernel(pos, radius)
     if method == "grid":
         return _grid(pos, radius)
     if method == "kdtree":
         return _kdtree(pos, radius)
-    raise ValueError(f"unknown method {method!r} (auto, grid, kdtree)")
+    raise ValueError(f"unknown method {method!r} (auto, kernel, grid, kdtree)")
+
+
+def _kernel(pos: F64, radius: float) -> Neighbours:
+    """The pairs from the compiled search (:func:`swarmbt.kernels.search.neighbour_pairs`), which
+    applies the same exact test and returns the pairs already in order."""
+    worlds, n, _ = pos.shape
+    indptr, receivers, senders, dx, dy, dist = neighbour_pairs(pos, radius)
+    return Neighbours(worlds, n, radius, indptr, receivers, senders, dx, dy, dist)
 
 
 # -- kdtree: scipy's k-d tree over every robot of the batch ---------------------------------------------
@@ -259,7 +270,8 @@ def _grid(pos: F64, radius: float) -> Neighbours:
     """Candidates from a cell grid, decided by the exact test, a chunk of robots at a time.
 
     Cells are squares a little wider than the radius (``_CELL_MARGIN``; wider still when the radius
-    is tiny against the spread of the positions, ``_MAX_CELLS``), so a pair within range lies in the
+    is tiny against the spread of the positions, ``_MAX_CELLS``; never narrower than
+:data:`~swarmbt.kernels.search.MIN_CELL`, under which squared offsets underflow), so a pair within range lies in the
     same or adjacent cells even after the rounding of the cell coordinates. Keys number the cells
     world by world, row by row, with an empty column on each side and an empty row on top, so that
     "the cell to the right" or "the row above" of a key never lands in another row or world. With
@@ -281,7 +293,7 @@ def _grid(pos: F64, radius: float) -> Neighbours:
     lx, ly = x.take(live), y.take(live)
     x0, y0 = lx.min(), ly.min()
     extent = max(float(lx.max() - x0), float(ly.max() - y0))
-    cell = max(radius * _CELL_MARGIN, extent / _MAX_CELLS, float(np.finfo(np.float64).tiny))
+    cell = max(radius * _CELL_MARGIN, extent / _MAX_CELLS, MIN_CELL)
     cx = np.floor((lx - x0) / cell).astype(np.int64) + 1  # columns 1 .. : column 0 stays empty
     cy = np.floor((ly - y0) / cell).astype(np.int64)
     nx = int(cx.max()) + 2
@@ -393,4 +405,4 @@ def _assemble(worlds: int, n: int, radius: float, receivers: IntArray, senders: 
     return Neighbours(worlds, n, radius, indptr, receivers, senders, dx, dy, dist)
 
 
-__all__ = ["KDTREE_UP_TO", "Neighbours", "find_neighbours", "from_candidates"]
+__all__ = ["Neighbours", "find_neighbours", "from_candidates"]

@@ -16,10 +16,10 @@ import pytest
 
 from swarmbt import pmath
 from swarmbt.world import neighbours
-from swarmbt.world.neighbours import KDTREE_UP_TO, Method, Neighbours, find_neighbours, from_candidates
+from swarmbt.world.neighbours import Method, Neighbours, find_neighbours, from_candidates
 from tests.world import all_pairs as ref
 
-METHODS: tuple[Method, ...] = ("grid", "kdtree", "auto")
+METHODS: tuple[Method, ...] = ("kernel", "grid", "kdtree", "auto")
 _bits = ref.bits
 
 
@@ -148,7 +148,7 @@ def test_far_from_the_origin_and_a_tiny_radius_against_a_wide_spread() -> None:
     assert len(nb) == 2
 
 
-def test_auto_is_the_kdtree_for_small_batches_and_the_grid_beyond(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_auto_is_the_compiled_search_at_every_size(monkeypatch: pytest.MonkeyPatch) -> None:
     used: list[str] = []
 
     def spy(name: str) -> Callable[[np.ndarray, float], Neighbours]:
@@ -160,13 +160,13 @@ def test_auto_is_the_kdtree_for_small_batches_and_the_grid_beyond(monkeypatch: p
 
         return build
 
-    for name in ("_kdtree", "_grid"):
+    for name in ("_kdtree", "_grid", "_kernel"):
         monkeypatch.setattr(neighbours, name, spy(name))
     rng = np.random.default_rng(2)
-    for worlds, n in ((1, KDTREE_UP_TO), (1, KDTREE_UP_TO + 1), (10, 20), (20, 20)):
+    for worlds, n in ((1, 20), (1, 1000), (10, 20), (20, 20)):
         pos = _awkward(rng, worlds, n, 4.0)
         _assert_is_plain(find_neighbours(pos, 1.0), pos, 1.0)
-    assert used == ["_kdtree", "_grid", "_kdtree", "_grid"]
+    assert used == ["_kernel"] * 4
 
 
 def test_within_and_near_give_the_plain_answers_for_a_smaller_radius() -> None:
