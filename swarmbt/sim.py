@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
@@ -27,11 +28,12 @@ from swarmbt.scenario.model import Scenario
 from swarmbt.world.arena import Arena, Contacts
 from swarmbt.world.faults import Faults, FaultState
 from swarmbt.world.food import FoodSources, plain_food
+from swarmbt.world.geometry import NearPairs
 from swarmbt.world.layout import pullers_of, source_positions, start_poses
 from swarmbt.world.metrics import Metrics
 from swarmbt.world.motion import governor, unicycle
-from swarmbt.world.neighbours import find_neighbours
-from swarmbt.world.occlusion import Occlusion
+from swarmbt.world.neighbours import Neighbours, find_neighbours
+from swarmbt.world.occlusion import Occluded, Occlusion
 from swarmbt.world.physics import Physics
 from swarmbt.world.radio import add_noise, hear
 from swarmbt.world.senses import OBSTACLE_GAP, sense
@@ -83,6 +85,42 @@ def builtin_keys() -> dict[str, KeySpec]:
         "force_x": KeySpec(np.float64, 0.0, "virtual force ahead (cleared each step)"),
         "force_y": KeySpec(np.float64, 0.0, "virtual force to the left (cleared each step)"),
     }
+
+
+@dataclass(eq=False)
+class StepState:
+    """What the stages of one step hand each other (:meth:`Simulation.step`); made afresh each step.
+
+    ``act`` are the worlds taking the step, ``full`` whether that is every world; ``pos_a`` and
+    ``head_a`` their positions and headings. The stages fill in the rest in order: *faults* the
+    fault state, message loss and silent radios; *sense* the headings' cosines and sines, the pairs
+    (``links``, ``near``), contacts, occlusion, touched sources and senses (of the active worlds);
+    *hear* the radio, the senses over every row and the ``working`` rows (active and not dead);
+    *decide* the tick context and, for ``stop.quiet_for``, roles and phases before the tick.
+    """
+
+    t: int
+    active_rows: NDArray[np.bool_]
+    act: NDArray[np.intp]
+    full: bool
+    pos_a: NDArray[np.float64]
+    head_a: NDArray[np.float64]
+    working: NDArray[np.bool_]
+    fs: FaultState | None = None
+    message_loss: float = 0.0
+    silent: NDArray[np.bool_] | None = None
+    cos_all: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    sin_all: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    contacts: Contacts | None = None
+    occluded: Occluded | None = None
+    links: Neighbours | None = None
+    near: NearPairs | None = None
+    touch: NDArray[np.bool_] | None = None
+    senses: Senses | None = None
+    radio: Radio | None = None
+    ctx: TickContext | None = None
+    role_before: NDArray[np.int8] | None = None
+    phase_before: NDArray[np.int16] | None = None
 
 
 class Simulation:
@@ -215,84 +253,134 @@ class Simulation:
     # -- the step pipeline ---------------------------------------------------------------------
 
     def step(self) -> None:
-        """Advance every active world by one step (1 s of robot time)."""
+        """Advance every active world by one step (1 s of robot time): the stages of
+        docs/architecture.md "One step", in order, each handing the next what it found in a
+        :class:`StepState`."""
+        s = self._stage_start()
+        self._stage_faults(s)
+        self._stage_sense(s)
+        self._stage_hear(s)
+        self._stage_signals(s)
+        self._stage_decide(s)
+        self._stage_switch(s)
+        self._stage_act(s)
+        self._stage_broadcast(s)
+        self._stage_record(s)
+
+    def _stage_start(self) -> StepState:
+        """Which worlds take this step: stages up to *hear* look at the active worlds only (a
+        stopped world costs nothing); the rest work on every row, masked."""
         t = self.step_count + 1
-        sw = self.scenario.swarm
         active_rows = self.active[self.world_of]
         act = np.flatnonzero(self.active)
         full = len(act) == self.worlds
-        # stages 1-2 look at the active worlds only: a stopped world costs nothing
-        pos_a = self.pos if full else self.pos[act]
-        head_a = self.heading if full else self.heading[act]
-        puller = self.bb["puller"].reshape(self.worlds, self.n)
-        # 0. faults: what fails at this step (decided outside the robots, never read by them)
-        fs = self.faults.step(t, self.bb["role"], active_rows) if self.faults is not None else None
-        message_loss = sw.message_loss if fs is None else fs.message_loss(sw.message_loss)
-        silent = None if fs is None or fs.silent is None else (fs.silent if full else self._subset(fs.silent, act))
-        # 1. sense
+        return StepState(t=t, active_rows=active_rows, act=act, full=full,
+                         pos_a=self.pos if full else self.pos[act],
+                         head_a=self.heading if full else self.heading[act], working=active_rows)
+
+    def _stage_faults(self, s: StepState) -> None:
+        """0. faults: what fails at this step (decided outside the robots, never read by them), and
+        the message loss and silent radios the *hear* stage applies."""
+        sw = self.scenario.swarm
+        fs = self.faults.step(s.t, self.bb["role"], s.active_rows) if self.faults is not None else None
+        s.fs = fs
+        s.message_loss = sw.message_loss if fs is None else fs.message_loss(sw.message_loss)
+        if fs is not None and fs.silent is not None:
+            s.silent = fs.silent if s.full else self._subset(fs.silent, s.act)
+
+    def _stage_sense(self, s: StepState) -> None:
+        """1. sense: the headings' cosines and sines, the pairs within radio (or near) range, the
+        robots near an obstacle or a wall, and every robot's senses, for the active worlds."""
+        sw = self.scenario.swarm
         cached = self._heading_cos_sin
         if cached is not None and cached[0] is self.heading:
-            cos_all, sin_all = cached[1], cached[2]
+            s.cos_all, s.sin_all = cached[1], cached[2]
         else:
-            sin_all, cos_all = pmath.sincos(self.heading)
-        cos_sin = (cos_all, sin_all) if full else (cos_all[act], sin_all[act])
+            s.sin_all, s.cos_all = pmath.sincos(self.heading)
+        cos_sin = (s.cos_all, s.sin_all) if s.full else (s.cos_all[s.act], s.sin_all[s.act])
+        pos_a, act = s.pos_a, s.act
         # robots near an obstacle or a non-circular wall: found once, for the senses and the governor
-        contacts: Contacts | None = self.arena.contacts(pos_a) if self.arena is not None else None
-        occluded = None if self.occlusion is None else self.occlusion.at(pos_a)
+        s.contacts = self.arena.contacts(pos_a) if self.arena is not None else None
+        s.occluded = None if self.occlusion is None else self.occlusion.at(pos_a)
         # who is near whom: the pairs within radio range (or the near range, if wider), found once
-        links = find_neighbours(pos_a, max(sw.comm_range, self.near_range))
-        near = links.near_pairs(self.near_range)
-        touch = self._touching(pos_a, t, act)
-        senses = sense(self.scenario, pos_a, head_a, cos_sin, self.food[act], near, puller[act], contacts,
-                       None if touch is None else np.asarray(touch.any(axis=2)))
-        # 2. hear
+        s.links = find_neighbours(pos_a, max(sw.comm_range, self.near_range))
+        s.near = s.links.near_pairs(self.near_range)
+        s.touch = self._touching(pos_a, s.t, act)
+        puller = self.bb["puller"].reshape(self.worlds, self.n)
+        s.senses = sense(self.scenario, pos_a, s.head_a, cos_sin, self.food[act], s.near, puller[act], s.contacts,
+                         None if s.touch is None else np.asarray(s.touch.any(axis=2)))
+
+    def _stage_hear(self, s: StepState) -> None:
+        """2. hear: the links heard this step (range, occlusion, silent radios, message loss) with
+        the messages of the last broadcast; then the senses and radio placed among every row of the
+        batch, with the faults of the step on them; and the food the world sees touched."""
+        sw = self.scenario.swarm
+        act, full = s.act, s.full
+        assert s.links is not None and s.senses is not None
         radio: Radio = hear(
-            links, comm_range=sw.comm_range, message_loss=message_loss, seeds=self.seeds[act], step=t,
-            messages=self.messages, world_of=self.world_of, cos=cos_all, sin=sin_all,
-            into=None if full else (act, self.worlds), silent=silent, occluded=occluded,
+            s.links, comm_range=sw.comm_range, message_loss=s.message_loss, seeds=self.seeds[act], step=s.t,
+            messages=self.messages, world_of=self.world_of, cos=s.cos_all, sin=s.sin_all,
+            into=None if full else (act, self.worlds), silent=s.silent, occluded=s.occluded,
         )
-        if not full:
-            senses = self._scatter_senses(act, senses)
-        working = active_rows
+        senses = s.senses if full else self._scatter_senses(act, s.senses)
+        fs = s.fs
         if fs is not None:
-            senses, radio = self._faulty(fs, senses, radio, t, cos_all, sin_all)
+            senses, radio = self._faulty(fs, senses, radio, s.t, s.cos_all, s.sin_all)
             if fs.dead is not None:
-                working = active_rows & ~fs.dead  # a dead robot's blackboard stands still
-        self.metrics.observe_food(t, senses.at_food, self.bb["phase"], self.active)
-        if self.food_sources is not None and touch is not None:
-            self._observe_sources(t, touch, act, senses.at_food)
-        # 3. signals
-        self.signals.update(self.bb, senses, radio, working)
+                s.working = s.active_rows & ~fs.dead  # a dead robot's blackboard stands still
+        s.senses, s.radio = senses, radio
+        self.metrics.observe_food(s.t, senses.at_food, self.bb["phase"], self.active)
+        if self.food_sources is not None and s.touch is not None:
+            self._observe_sources(s.t, s.touch, act, senses.at_food)
+
+    def _stage_signals(self, s: StepState) -> None:
+        """3. signals: every gradient and flood key recomputed from what each working robot heard
+        (and, with faults, how long each gradient takes to settle)."""
+        assert s.senses is not None and s.radio is not None
+        self.signals.update(self.bb, s.senses, s.radio, s.working)
         if self.settling is not None and self.faults is not None:
-            self.settling.observe(t, self.bb, self.faults.newly_struck, fs, active_rows)
-        # 4. decide
+            self.settling.observe(s.t, self.bb, self.faults.newly_struck, s.fs, s.active_rows)
+
+    def _stage_decide(self, s: StepState) -> None:
+        """4. decide: motion commands cleared, each working robot's phase tree ticked once, the food
+        units robots reached for handed out; then the decision observers."""
+        sw = self.scenario.swarm
+        assert s.senses is not None and s.radio is not None
         for key in ("cmd_x", "cmd_y", "force_x", "force_y"):
-            if full:
+            if s.full:
                 self.bb[key].fill(0.0)
             else:
-                self.bb[key][active_rows] = 0.0
+                self.bb[key][s.active_rows] = 0.0
         ctx = TickContext(
-            step=t, n=self.n, seeds=self.seeds, world_of=self.world_of, local=self.local, bb=self.bb,
-            senses=senses, radio=radio, hardware=sw, roles=sw.roles, signals=self.world_info.signals,
+            step=s.t, n=self.n, seeds=self.seeds, world_of=self.world_of, local=self.local, bb=self.bb,
+            senses=s.senses, radio=s.radio, hardware=sw, roles=sw.roles, signals=self.world_info.signals,
         )
+        s.ctx = ctx
         self.last_ctx = ctx
         phase = self.bb["phase"]
-        quiet = "quiet_for" in self.stop_rules
-        if quiet:
-            role_before, phase_before = self.bb["role"].copy(), phase.copy()
+        if "quiet_for" in self.stop_rules:
+            s.role_before, s.phase_before = self.bb["role"].copy(), phase.copy()
         if self.food_sources is not None:
             carrying_before, delivered_before = self.bb["carrying"].copy(), self.bb["delivered"].copy()
         for p, runner in enumerate(self.runners):
-            rows = np.flatnonzero(working & (phase == p))
+            rows = np.flatnonzero(s.working & (phase == p))
             if len(rows):
                 runner.tick(ctx, rows)
         if self.food_sources is not None:  # the world hands out the units the robots reached for
             self.food_sources.settle(self.bb["carrying"], carrying_before, self.bb["delivered"], delivered_before)
         for observer in self._decided:
             observer(self)
-        # 5. switch
-        self._switch(ctx, np.flatnonzero(working), t)
-        # 6. act
+
+    def _stage_switch(self, s: StepState) -> None:
+        """5. switch: each working robot checks its phase's switch rules against its own blackboard."""
+        assert s.ctx is not None
+        self._switch(s.ctx, np.flatnonzero(s.working), s.t)
+
+    def _stage_act(self, s: StepState) -> None:
+        """6. act: motion commands become a bounded turn and a forward speed, capped by the
+        proximity reflex (the governor), and pymunk steps the bodies."""
+        sw = self.scenario.swarm
+        fs, act, full = s.fs, s.act, s.full
         heading, speed = unicycle(self.bb["cmd_x"], self.bb["cmd_y"], self.heading.reshape(-1),
                                   max_speed=sw.max_speed, max_turn=sw.max_turn)
         if fs is not None and fs.stuck is not None:  # wheels that do not turn: no move, no turn
@@ -301,7 +389,7 @@ class Simulation:
         if full:
             self.heading = heading.reshape(self.worlds, self.n)
         else:
-            self.heading = np.where(active_rows, heading, self.heading.reshape(-1)).reshape(self.worlds, self.n)
+            self.heading = np.where(s.active_rows, heading, self.heading.reshape(-1)).reshape(self.worlds, self.n)
         speed = speed.reshape(self.worlds, self.n)
         # one sincos of the new headings a step: for the governor, the velocities, and (the headings
         # being unchanged until then) the next step's senses
@@ -309,21 +397,31 @@ class Simulation:
         self._heading_cos_sin = (self.heading, cos_h, sin_h)
         limits = {"body_radius": sw.body_radius, "max_speed": sw.max_speed}
         wall = self.circle_radius
+        assert s.near is not None
         if full:
-            speed = governor(speed, (cos_h, sin_h), pos_a, near, arena_radius=wall, contacts=contacts, **limits)
+            speed = governor(speed, (cos_h, sin_h), s.pos_a, s.near, arena_radius=wall, contacts=s.contacts, **limits)
         else:
-            speed[act] = governor(speed[act], (cos_h[act], sin_h[act]), pos_a, near, arena_radius=wall,
-                                  contacts=contacts, **limits)
+            speed[act] = governor(speed[act], (cos_h[act], sin_h[act]), s.pos_a, s.near, arena_radius=wall,
+                                  contacts=s.contacts, **limits)
         vel = np.stack([speed * cos_h, speed * sin_h], axis=2)
         self.physics.step(vel, self.active, self.pos)
-        # 7. broadcast
+
+    def _stage_broadcast(self, s: StepState) -> None:
+        """7. broadcast: each robot's outgoing message composed from its blackboard."""
         self.signals.compose(self.bb, self.messages, self.worlds, self.n)
-        # 8. record
+
+    def _stage_record(self, s: StepState) -> None:
+        """8. record: the step counted, contacts and quiet spells observed from the global view
+        (never read by robots), the stop rules applied to the worlds they stop; then the observers."""
+        t = s.t
+        radio = s.radio
+        assert radio is not None
         self.step_count = t
         self.end_step[self.active] = t
-        self.metrics.contacts.observe(t, lambda: radio.neighbourhood.links, self.bb["phase"], working, self.active)
-        if quiet:
-            changed = (self.bb["role"] != role_before) | (self.bb["phase"] != phase_before)
+        self.metrics.contacts.observe(t, lambda: radio.neighbourhood.links, self.bb["phase"], s.working,
+                                      self.active)
+        if s.role_before is not None and s.phase_before is not None:
+            changed = (self.bb["role"] != s.role_before) | (self.bb["phase"] != s.phase_before)
             self.quiet_since[changed.reshape(self.worlds, self.n).any(axis=1) & self.active] = t
         for rule in self.stop_rules:
             hit = self.active & self._stop_rule_holds(rule, t)
