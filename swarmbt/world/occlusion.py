@@ -261,7 +261,12 @@ class Occlusion:
         box, key = self._cells(lo_x, hi_x, lo_y, hi_y)
         self._lo_x, self._hi_x, self._lo_y, self._hi_y = self._whole_boxes()
         ex, ey = occ.bx - occ.ax, occ.by - occ.ay
-        self._length = np.sqrt(ex * ex + ey * ey)  # for the side filter only
+        len2 = ex * ex + ey * ey
+        # for the side filter only, which needs each length to within a rounding: where the squares
+        # fall below the normal floats (a segment shorter than about 1.5e-154 m) they have lost
+        # most of their bits, or all (a subnormal ``ey`` squares to 0), and the filter is skipped
+        # (an infinite length: never "apart"); the exact test treats such a segment as its point A
+        self._length = np.where(len2 >= np.finfo(np.float64).tiny, np.sqrt(len2), np.inf)
         many = max(1, len(occ))
         cells, items = np.divmod(np.unique(key.astype(np.int64) * many + item.take(box)), many)
         self._items = items.astype(np.intp)

@@ -7,7 +7,7 @@ import json
 from typing import Any
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from swarmbt.scenario.loader import load_scenario
@@ -140,8 +140,33 @@ def _scene(draw: st.DrawFn) -> tuple[Occluders, list[tuple[float, float]]]:
     return occ, robots
 
 
+def _point_capsule(by: float, half: float) -> tuple[Occluders, list[tuple[float, float]]]:
+    """One capsule from (0, 0) to (0, ``by``) and robots whose links pass 0.05 m from it, across and
+    along it, and some that pass far from it."""
+    z = np.zeros(0)
+    occ = Occluders(np.zeros(1), np.zeros(1), np.zeros(1), np.array([by]), np.array([half]), z, z, z)
+    return occ, [(1.0, 0.05), (-1.0, 0.05), (0.05, 1.0), (0.05, -1.0), (1.0, 1.0), (-2.0, -1.0)]
+
+
+SUBNORMAL = _point_capsule(2.2e-309, 0.1)
+"""A capsule of subnormal length: its squared length underflows to 0, and the index's side filter
+once judged the link along it (both ends a hair to one side of its line) apart from it, while the
+exact test rightly blocks it (it passes 0.05 m from the capsule of half-width 0.1)."""
+
+
+def test_a_capsule_of_subnormal_length_blocks_as_a_disc_does() -> None:
+    occ, robots = SUBNORMAL
+    links, x, y = _links(robots)
+    got = Occlusion(occ, 1.0).blocked(links, x, y)
+    pairs = {(int(r), int(s)) for r, s, b in zip(links.receivers, links.senders, got, strict=True) if b}
+    assert pairs == {(0, 1), (1, 0), (2, 3), (3, 2)}
+    assert got.tolist() == blocked_plain(links, x, y, occ).tolist()
+
+
 @settings(max_examples=150, deadline=None)
 @given(_scene(), st.sampled_from([0.3, 1.0, 4.0]))
+@example(SUBNORMAL, 1.0)
+@example(_point_capsule(1e-160, 0.5), 0.3)
 def test_the_grid_blocks_exactly_what_the_plain_test_blocks(scene: Any, cell: float) -> None:
     occ, robots = scene
     links, x, y = _links(robots)
