@@ -23,6 +23,12 @@ arrive after its unit's final result (which holds every world): nothing is lost 
   priority, so they start longest first. The scheduler reschedules the units of a worker that dies
   (``distributed.scheduler.allowed-failures``), so a lost worker costs only time.
 
+Workers of the pool and of Dask set up their own process before a unit runs (:func:`prepare_worker`):
+the C allocator keeps freed memory for the next step when the unit's worlds are large
+(:func:`swarmbt.allocator.for_large_worlds`, as the command line does for its own process), unless
+``SWARMBT_KEEP_FREED_MEMORY=0`` is in the worker's environment (a pool's and a local cluster's
+workers inherit the parent's).
+
 When the caller stops early (Ctrl-C, an error), leaving the ``with`` block cancels every unit that
 has not started and stops the running ones where that is possible (pool workers check a stop flag
 every few steps; Dask tasks already running on a remote cluster finish and are discarded).
@@ -43,6 +49,7 @@ from concurrent.futures.process import BrokenProcessPool
 from types import TracebackType
 from typing import Any, Protocol, Self
 
+from swarmbt import allocator
 from swarmbt.errors import MissingExtraError, SwarmBTError
 
 from .work import UnitResult, UnitTask, init_pool_worker, iter_unit, run_unit
@@ -54,9 +61,34 @@ __all__ = [
     "PoolExecutor",
     "SweepExecutor",
     "default_workers",
+    "largest_world",
     "make_executor",
+    "prepare_worker",
     "run_dask_unit",
 ]
+
+
+def largest_world(task: UnitTask) -> int:
+    """The robots of the largest world of ``task`` (its cells' ``swarm.robots``; a cell that does
+    not set it has the default swarm, which is small)."""
+    sizes = [part.document.get("swarm", {}).get("robots", 0) for part in task.parts]
+    return max((int(n) for n in sizes if isinstance(n, int)), default=0)
+
+
+def prepare_worker(task: UnitTask) -> bool:
+    """A pool or Dask worker's start-up, before it runs ``task``: the allocator setting for large
+    worlds (:func:`swarmbt.allocator.for_large_worlds` of :func:`largest_world`); whether it is in force.
+
+    Called for each unit, it acts once per process: the first large unit applies the setting,
+    which then stands for the worker's life (the setting is the process's; it changes no result).
+    """
+    return allocator.for_large_worlds(largest_world(task))
+
+
+def run_pool_unit(task: UnitTask) -> UnitResult:
+    """Run ``task`` in a pool worker: :func:`prepare_worker`, then the unit."""
+    prepare_worker(task)
+    return run_unit(task)
 
 
 class ClusterError(SwarmBTError):
@@ -215,7 +247,7 @@ class PoolExecutor:
             else:
                 pool, pipe = self._start()
             # submitted in the tasks' order (longest first); the pool starts them in that order
-            futures: dict[Future[UnitResult], str] = {pool.submit(run_unit, t): k for k, t in pending.items()}
+            futures: dict[Future[UnitResult], str] = {pool.submit(run_pool_unit, t): k for k, t in pending.items()}
             broken = False
             try:
                 waiting = set(futures)
@@ -375,6 +407,7 @@ def run_dask_unit(task: UnitTask, channel: str) -> UnitResult:
     """
     import distributed
 
+    prepare_worker(task)
     partials = distributed.Queue(channel)
     return run_unit(task, emit=lambda result: partials.put(pickle.dumps(result)))
 
