@@ -57,7 +57,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from swarmbt import pmath
+from swarmbt.kernels import pmath as kernel_math
 from swarmbt.kernels import reductions
 from swarmbt.world.neighbours import Neighbours
 
@@ -193,9 +193,10 @@ class Neighbourhood:
         """``name`` at pairs ``at`` (every pair when ``None``): the receiver-frame offsets
         ``c * dx + s * dy`` and ``c * dy - s * dx`` (``c``, ``s`` the receiver's heading's cosine
         and sine) with the second product added into the first, as :meth:`Neighbours.relative` and
-        the dense arrays compute them; the bearing their :func:`pmath.atan2`."""
+        the dense arrays compute them; the bearing their portable ``atan2`` (compiled:
+        :func:`swarmbt.kernels.pmath.atan2`, the same bits)."""
         if name == "bearing":
-            return pmath.atan2(self.field("rel_y", at), self.field("rel_x", at))
+            return kernel_math.atan2(self.field("rel_y", at), self.field("rel_x", at))
         if self._cos is None or self._sin is None:
             raise ValueError("this neighbourhood was built without headings: no rel_x, rel_y or bearing")
         links = self.links

@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt import pmath
 from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses, TickContext
 from swarmbt.bt.node import WorldInfo
 from swarmbt.bt.runner import EXECUTORS
 from swarmbt.errors import ScenarioError, did_you_mean
+from swarmbt.kernels import pmath as kernel_math
 from swarmbt.phases import PhaseMachine
 from swarmbt.results import RunReport, RunResult
 from swarmbt.scenario.model import Scenario
@@ -296,7 +296,7 @@ class Simulation:
         if cached is not None and cached[0] is self.heading:
             s.cos_all, s.sin_all = cached[1], cached[2]
         else:
-            s.sin_all, s.cos_all = pmath.sincos(self.heading)
+            s.sin_all, s.cos_all = kernel_math.sincos(self.heading)
         cos_sin = (s.cos_all, s.sin_all) if s.full else (s.cos_all[s.act], s.sin_all[s.act])
         pos_a, act = s.pos_a, s.act
         # robots near an obstacle or a non-circular wall: found once, for the senses and the governor
@@ -393,7 +393,7 @@ class Simulation:
         speed = speed.reshape(self.worlds, self.n)
         # one sincos of the new headings a step: for the governor, the velocities, and (the headings
         # being unchanged until then) the next step's senses
-        sin_h, cos_h = pmath.sincos(self.heading)
+        sin_h, cos_h = kernel_math.sincos(self.heading)
         self._heading_cos_sin = (self.heading, cos_h, sin_h)
         limits = {"body_radius": sw.body_radius, "max_speed": sw.max_speed}
         wall = self.circle_radius

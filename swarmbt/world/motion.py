@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath
+from swarmbt.kernels import pmath as kernel_math
 from swarmbt.world.arena import Contacts
 from swarmbt.world.geometry import NearPairs
 
@@ -35,7 +36,7 @@ def unicycle(
     max_turn: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """New headings and forward speeds (m/step) for every row."""
-    want = pmath.atan2(cmd_y, cmd_x)
+    want = kernel_math.atan2(cmd_y, cmd_x)
     mag = np.sqrt(cmd_x * cmd_x + cmd_y * cmd_y)
     moving = mag > 1e-12
     turn = np.where(moving, np.clip(want, -max_turn, max_turn), 0.0)

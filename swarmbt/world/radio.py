@@ -19,8 +19,9 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import NDArray
 
-from swarmbt import pmath, rng
+from swarmbt import rng
 from swarmbt.bt.context import Radio
+from swarmbt.kernels import pmath as kernel_math
 from swarmbt.neighbourhood import Neighbourhood
 from swarmbt.world.neighbours import Neighbours
 from swarmbt.world.occlusion import Occluded
@@ -106,7 +107,7 @@ def add_noise(
     if bearing_sd > 0:
         turned = bearing + bearing_sd * rng.normal(world, step, _NOISE, link, 1)
         bearing = turned - _TWO_PI * np.floor((turned + np.pi) / _TWO_PI)
-    s, c = pmath.sincos(bearing)
+    s, c = kernel_math.sincos(bearing)
     noisy = Neighbours(links.worlds, links.n, links.radius, links.indptr, links.receivers, links.senders,
                        links.dx, links.dy, dist)
     hood = Neighbourhood(noisy, radio.messages, np.ravel(cos), np.ravel(sin), relative=(dist * c, dist * s),
