@@ -54,6 +54,7 @@ from numpy.typing import NDArray
 
 from swarmbt.bt.context import Blackboard, KeySpec, Radio, Senses
 from swarmbt.errors import ScenarioError, did_you_mean
+from swarmbt.kernels.relay import flood_step, gradient_step
 from swarmbt.neighbourhood import Heard
 
 if TYPE_CHECKING:
@@ -190,21 +191,19 @@ class SignalLayer:
 
     def update(self, bb: Blackboard, senses: Senses, radio: Radio, active: NDArray[np.bool_]) -> None:
         """Recompute every signal of the active rows from what they heard this step, over the links
-        heard: the least relayed value below ``max_hops`` per robot, and whether it heard a flood."""
-        heard = radio.neighbourhood.of()
+        heard: the least relayed value below ``max_hops`` per robot, and whether it heard a flood
+        (one compiled step each, :mod:`swarmbt.kernels.relay`)."""
+        hood = radio.neighbourhood
+        links = hood.links
         for g in self.gradients:
-            cap = g.max_hops
-            sent = heard.values(g.name)
-            least = heard.minimum(sent, (sent > 0) & (sent < cap), empty=np.int32(cap)).astype(np.int32)
-            value = np.where(least < cap, least + 1, 0).astype(np.int32)
-            self._store(bb, g, value, senses, radio, active)
+            gradient_step(links.indptr, links.senders, hood.messages[g.name], g.max_hops,
+                          self._sources(bb, g, senses, radio), active, bb[g.name], bb[f"{g.name}.zero_for"],
+                          bb[f"{g.name}.nonzero_for"])
         for f in self.floods:
             if f.versioned:
-                self._update_version(bb, f, heard, active)
+                self._update_version(bb, f, hood.of(), active)
                 continue
-            got = heard.any(heard.values(f.name))
-            col = bb[f.name]
-            np.copyto(col, col | got, where=active)
+            flood_step(links.indptr, links.senders, hood.messages[f.name], active, bb[f.name])
 
     def _update_version(self, bb: Blackboard, f: Flood, heard: Heard, active: NDArray[np.bool_]) -> None:
         """One step of a flood that can be lowered (module docstring), for every row at once from
@@ -239,23 +238,14 @@ class SignalLayer:
         np.copyto(age, youngest.astype(age.dtype), where=active)
         np.copyto(heals, np.where(young, WINDOW, left - heal).astype(heals.dtype), where=active)
 
-    def _store(
-        self, bb: Blackboard, g: Gradient, value: NDArray[np.int32], senses: Senses, radio: Radio,
-        active: NDArray[np.bool_],
-    ) -> None:
-        """Write gradient ``g``'s new ``value`` (sources set to 1) and its counters, active rows only."""
+    def _sources(self, bb: Blackboard, g: Gradient, senses: Senses, radio: Radio) -> NDArray[np.bool_]:
+        """(rows,) the robots that are a source of gradient ``g`` this step (their value is 1)."""
         source = np.zeros(bb.rows, dtype=bool)
         for name in g.sources:
             source |= self._predicate(name, bb, senses, radio)
         if g.sources_relay_only:
             source &= self._is_relay(bb["role"], g.relay)
-        value[source] = 1  # max_hops >= 1, so a source never falls to 0
-        col = bb[g.name]
-        np.copyto(col, value, where=active)
-        zero = col == 0
-        zf, nzf = bb[f"{g.name}.zero_for"], bb[f"{g.name}.nonzero_for"]
-        np.copyto(zf, np.where(zero, zf + 1, 0), where=active)
-        np.copyto(nzf, np.where(zero, 0, nzf + 1), where=active)
+        return source
 
     def compose(self, bb: Blackboard, messages: dict[str, np.ndarray], worlds: int, n: int) -> None:
         """Write each robot's outgoing message: role bits, and signal values where it relays."""
