@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt import pmath
-from swarmbt.kernels import pmath as kernel_math
+from swarmbt.kernels import motion as motion_kernels
 from swarmbt.world.arena import Contacts
 from swarmbt.world.geometry import NearPairs
 
@@ -35,26 +35,15 @@ def unicycle(
     max_speed: float,
     max_turn: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """New headings and forward speeds (m/step) for every row."""
-    want = kernel_math.atan2(cmd_y, cmd_x)
-    mag = np.sqrt(cmd_x * cmd_x + cmd_y * cmd_y)
-    moving = mag > 1e-12
-    turn = np.where(moving, np.clip(want, -max_turn, max_turn), 0.0)
-    new_heading = heading + turn
-    new_heading = np.where(new_heading > np.pi, new_heading - 2 * np.pi, new_heading)
-    new_heading = np.where(new_heading <= -np.pi, new_heading + 2 * np.pi, new_heading)
-    # how well the robot faces the request after its turn, cos(want − turn): 1 wherever the whole
-    # turn fits in one step; where it does not (turn = ±max_turn), cos(want)·cos(turn) +
-    # sin(want)·sin(turn), from the command itself, (cmd_x·cos(max_turn) + |cmd_y|·sin(max_turn)) / mag
-    facing = np.ones_like(want)
-    short = np.flatnonzero(want != turn)
-    if len(short):
-        sin_t, cos_t = _turn_cos_sin(max_turn)
-        cx, cy, m = cmd_x[short], cmd_y[short], mag[short]
-        facing[short] = np.maximum((cx * cos_t + np.abs(cy) * sin_t) / np.where(m > 0, m, 1.0), 0.0)
-    speed = np.minimum(mag, max_speed) * facing
-    speed = np.where(moving, speed, 0.0)
-    return new_heading, speed
+    """New headings and forward speeds (m/step) for every row (:func:`swarmbt.kernels.motion.unicycle`)."""
+    sin_t, cos_t = _turn_cos_sin(max_turn)
+    cx, cy, h = (_flat(v) for v in (cmd_x, cmd_y, heading))
+    new_heading, speed = motion_kernels.unicycle(cx, cy, h, float(max_speed), float(max_turn), sin_t, cos_t)
+    return new_heading.reshape(np.shape(heading)), speed.reshape(np.shape(heading))
+
+
+def _flat(v: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.ascontiguousarray(v, dtype=np.float64).reshape(-1)
 
 
 @functools.lru_cache(maxsize=16)
@@ -86,20 +75,12 @@ def governor(
     if near.near_range < 3.0 * body_radius + 2.0 * max_speed:
         raise ValueError("near_range too short for the motion governor")
     cos_h, sin_h = cos_sin
-    cap = np.full(speed.shape, np.inf)
-    w, i = near.w, near.i
-    if len(w):
-        d, dx, dy = near.dist, near.dx, near.dy
-        closing = (cos_h[w, i] * dx + sin_h[w, i] * dy) / d
-        gap = np.maximum(d - 2.0 * body_radius, 0.0)
-        ahead = closing > 1e-9
-        limit = gap[ahead] / (2.0 * closing[ahead])
-        np.minimum.at(cap, (w[ahead], i[ahead]), limit)
-    if arena_radius is not None:
-        d = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)
-        outward = (cos_h * pos[:, :, 0] + sin_h * pos[:, :, 1]) / np.where(d > 0, d, 1.0)
-        wall_gap = np.maximum(arena_radius - body_radius - d, 0.0)
-        cap = np.minimum(cap, np.where(outward > 1e-9, wall_gap / np.where(outward > 1e-9, outward, 1.0), np.inf))
+    shape = speed.shape
+    rows = near.w * shape[-1] + near.i if len(near.w) else near.w
+    c, s, x, y = (_flat(v) for v in (cos_h, sin_h, pos[:, :, 0], pos[:, :, 1]))
+    wall = np.inf if arena_radius is None else float(arena_radius)
+    cap = motion_kernels.speed_caps(c, s, x, y, rows, near.dist, near.dx, near.dy, float(body_radius), wall)
+    cap = cap.reshape(shape)
     if contacts is not None and len(contacts):
         if contacts.reach < body_radius + max_speed:
             raise ValueError("contacts reach too short for the motion governor")
