@@ -10,10 +10,12 @@ have none. The radius must be finite.
 The reference is the plain all-pairs test, world by world. The compiled twin sorts each world's
 robots into a uniform grid of square cells (a counting sort: robots ascending within a cell), at
 least a little wider than the radius and no more than about sqrt(robots) to a side, so there are
-about as many cells as robots whatever the radius; it compares each robot with the robots of its
-own and the eight adjacent cells only, and puts the ones in range in ascending order (an
-insertion sort of one robot's few dozen neighbours). The
-exact test above decides, so the grid only proposes candidates (with a margin for the rounding of
+about as many cells as robots whatever the radius. Each unordered pair of robots in the same or
+adjacent cells is tested once (a robot against the rest of its own cell, the cell to its right
+and the three cells above: two runs of the cell order), the squared distance being the same
+either way round; the pairs kept are then handed out to their receivers by ascending sender (a
+counting sort through each robot's neighbours), so every receiver's senders come out ascending
+without a sort. The exact test above decides, so the grid only proposes candidates (with a margin for the rounding of
 cell coordinates) and the result does not depend on it.
 """
 
@@ -115,7 +117,11 @@ def _search(x: F64, y: F64, worlds: int, n: int, radius: float, limit: float) ->
     by_cell = np.empty(n, dtype=np.intp)  # world ids sorted by cell, ascending within a cell
     cell_x = np.empty(n)  # their positions, in that order (the candidates are read in runs)
     cell_y = np.empty(n)
-    mine = np.empty(64, dtype=np.intp)  # one robot's neighbours (world ids), grown as needed
+    pair_a = np.empty(max(16, 4 * n), dtype=np.intp)  # a world's unordered pairs (world ids), grown
+    pair_b = np.empty(max(16, 4 * n), dtype=np.intp)
+    adjacent = np.empty(max(16, 8 * n), dtype=np.intp)  # each robot's neighbours, any order
+    start = np.empty(n + 1, dtype=np.intp)
+    slot = np.empty(n, dtype=np.intp)
     for w in range(worlds):
         base = w * n
         m = 0
@@ -173,39 +179,58 @@ def _search(x: F64, y: F64, worlds: int, n: int, radius: float, limit: float) ->
                 cell_x[at] = x[base + i]
                 cell_y[at] = y[base + i]
                 fill[cell_of[i]] += 1
-        for i in range(n):
-            row = base + i
+        # each unordered pair tested once: a robot against the rest of its own cell and the cell
+        # to its right (one run of by_cell), then the three cells of the row above (another)
+        half = 0
+        for at in range(m):
+            i = by_cell[at]
             own = cell_of[i]
-            if own >= 0:
-                xi, yi = x[row], y[row]
-                k = 0  # this robot's pairs, gathered cell by cell, then put in ascending id
-                for up in range(-1, 2):
-                    for across in range(-1, 2):
-                        key = own + up * wide + across
-                        for at in range(counts[key], counts[key + 1]):
-                            j = by_cell[at]
-                            if j == i:
-                                continue
-                            dx = cell_x[at] - xi
-                            dy = cell_y[at] - yi
-                            if dx * dx + dy * dy <= limit:
-                                if k == len(mine):
-                                    mine = _grow(mine, k + 1)
-                                mine[k] = j
-                                k += 1
-                for a in range(1, k):  # insertion sort: a few dozen distinct ids
-                    j = mine[a]
-                    b = a - 1
-                    while b >= 0 and mine[b] > j:
-                        mine[b + 1] = mine[b]
-                        b -= 1
-                    mine[b + 1] = j
-                if found + k > len(senders):
-                    senders = _grow(senders, found + k)
-                for a in range(k):
-                    senders[found + a] = base + mine[a]
-                found += k
-            indptr[row + 1] = found
+            xi = cell_x[at]
+            yi = cell_y[at]
+            for run in range(2):
+                lo = at + 1 if run == 0 else counts[own + wide - 1]
+                hi = counts[own + 2] if run == 0 else counts[own + wide + 2]
+                for bt in range(lo, hi):
+                    dx = cell_x[bt] - xi  # the same square either way round: the test is symmetric
+                    dy = cell_y[bt] - yi
+                    if dx * dx + dy * dy <= limit:
+                        if half == len(pair_a):
+                            pair_a = _grow(pair_a, half + 1)
+                            pair_b = _grow(pair_b, half + 1)
+                        pair_a[half] = i
+                        pair_b[half] = by_cell[bt]
+                        half += 1
+        # every robot's neighbours in any order (adjacency), then handed out by ascending
+        # neighbour: each receiver's senders come out ascending, with no sort
+        for i in range(n + 1):
+            start[i] = 0
+        for q in range(half):
+            start[pair_a[q] + 1] += 1
+            start[pair_b[q] + 1] += 1
+        for i in range(n):
+            start[i + 1] += start[i]
+            indptr[base + i + 1] = found + start[i + 1]
+        if 2 * half > len(adjacent):
+            adjacent = _grow(adjacent, 2 * half)
+        for i in range(n):
+            slot[i] = start[i]
+        for q in range(half):
+            a = pair_a[q]
+            b = pair_b[q]
+            adjacent[slot[a]] = b
+            slot[a] += 1
+            adjacent[slot[b]] = a
+            slot[b] += 1
+        if found + 2 * half > len(senders):
+            senders = _grow(senders, found + 2 * half)
+        for i in range(n):
+            slot[i] = found + start[i]
+        for j in range(n):
+            for q in range(start[j], start[j + 1]):
+                i = adjacent[q]
+                senders[slot[i]] = base + j
+                slot[i] += 1
+        found += 2 * half
     senders = _grow(senders, found)[:found]
     receivers = np.empty(found, dtype=np.intp)
     dx_out = np.empty(found)
