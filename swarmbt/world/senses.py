@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from swarmbt import pmath
 from swarmbt.bt.context import Senses
+from swarmbt.kernels.senses import proximity
 from swarmbt.world.arena import Contacts
 from swarmbt.world.geometry import NearPairs
 
@@ -50,38 +51,23 @@ def sense(
     """
     r = scenario.swarm.body_radius
     world = scenario.world
-    d_nest = np.sqrt(pos[:, :, 0] ** 2 + pos[:, :, 1] ** 2)  # from the origin: the circle's centre
-    if world.nest.at == (0.0, 0.0):
-        at_nest = d_nest <= world.nest.radius + r
-    else:
-        nx = pos[:, :, 0] - world.nest.at[0]
-        ny = pos[:, :, 1] - world.nest.at[1]
-        at_nest = np.sqrt(nx * nx + ny * ny) <= world.nest.radius + r
-    if at_food is None:
-        fx = pos[:, :, 0] - food[:, None, 0]
-        fy = pos[:, :, 1] - food[:, None, 1]
-        at_food = np.sqrt(fx * fx + fy * fy) <= scenario.world.sources[0].radius + r
-
     reach = (2.0 + OBSTACLE_GAP) * r
     if near.near_range < reach:
         raise ValueError("near_range too short for the obstacle sensor")
-    cone = _CONE_COS
     cos_h, sin_h = cos_sin
-    robot_ahead = np.zeros(pos.shape[:2], dtype=bool)
-    w, i = near.w, near.i
-    if len(w):
-        d = near.dist
-        rel_x = cos_h[w, i] * near.dx + sin_h[w, i] * near.dy  # the sender ahead, receiver's frame
-        hit = (d <= reach) & (rel_x >= cone * d)
-        robot_ahead[w[hit], i[hit]] = True
-    ahead = robot_ahead
-    if world.arena_kind == "circle":
-        # the wall: outward radial direction within the cone and within reach of the body's edge
-        gap = world.circle_radius - d_nest
-        safe = np.where(d_nest > 0, d_nest, 1.0)
-        outward = (cos_h * pos[:, :, 0] + sin_h * pos[:, :, 1]) / safe
-        wall_ahead = (gap <= (1.0 + OBSTACLE_GAP) * r) & (outward >= cone)
-        ahead = robot_ahead | wall_ahead
+    shape = pos.shape[:2]
+    x, y, c, s = (np.ascontiguousarray(v, dtype=np.float64).reshape(-1)
+                  for v in (pos[:, :, 0], pos[:, :, 1], cos_h, sin_h))
+    rows = near.w * shape[1] + near.i if len(near.w) else near.w
+    food_xy = np.asarray(food, dtype=np.float64).reshape(-1, 2)
+    at_nest, touching, ahead = proximity(
+        x, y, c, s, shape[1], float(world.nest.at[0]), float(world.nest.at[1]), world.nest.radius + r,
+        np.ascontiguousarray(food_xy[:, 0]), np.ascontiguousarray(food_xy[:, 1]),
+        np.nan if at_food is not None else world.sources[0].radius + r, rows, near.dist, near.dx, near.dy,
+        reach, _CONE_COS, world.circle_radius if world.arena_kind == "circle" else np.inf, (1.0 + OBSTACLE_GAP) * r,
+    )
+    at_food = touching.reshape(shape) if at_food is None else at_food
+    ahead = ahead.reshape(shape)
     if contacts is not None and len(contacts):
         ahead = ahead | obstacles_ahead(contacts, cos_h, sin_h, r, pos.shape[:2])
     compass = np.where(puller, heading, np.nan)
