@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt import pmath
+from swarmbt.kernels import clock_force
 from swarmbt.nodes import (
     GradientRef,
     IndexArray,
@@ -38,9 +38,7 @@ from swarmbt.nodes import (
 )
 
 from ._conditions import TurnsCondition
-from ._util import CLOCK_ANGLE, CLOCK_ANGLE_SPEC, TWO_PI, spring
-
-HALF_PI = np.float64(np.pi / 2)
+from ._util import CLOCK_ANGLE, CLOCK_ANGLE_SPEC, spring
 
 
 @register
@@ -109,30 +107,18 @@ class ClockForce(Node):
     def blackboard_keys(self) -> dict[str, KeySpec]:
         return {CLOCK_ANGLE: CLOCK_ANGLE_SPEC}
 
-    def period(self, hops: np.ndarray) -> np.ndarray:
-        """Steps per turn for robots with these hop counts."""
-        p = self.params
-        return np.float64(p.period_base) + np.float64(p.period_per_hop) * hops.astype(np.float64)
-
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
         compass = np.asarray(ctx.senses.compass[idx], dtype=np.float64)
         has = ~np.isnan(compass)
         rows = idx[has]
-        heading = compass[has]
         clock = ctx.bb[CLOCK_ANGLE]
-        theta = clock[rows].astype(np.float64)
-        # R(θ)·N̂ points at world angle θ + π/2; in the robot's frame that is θ + π/2 − heading.
-        direction = theta + HALF_PI - heading
-        c = np.float64(p.c)
-        sin, cos = pmath.sincos(direction)
-        ctx.bb["force_x"][rows] += c * cos
-        ctx.bb["force_y"][rows] += c * sin
-        hops = ctx.bb[p.signal][rows]
-        # the hand only moves while the puller knows its place on the line: a puller cut off from
-        # the nest gradient (hop count 0) cannot tell how long the line is, so its clock stops
-        # rather than run at the fastest period and count turns the line never made
-        clock[rows] = np.where(hops > 0, theta + TWO_PI / self.period(hops), theta)
+        # the force points at θ + π/2 − heading in the robot's frame; θ moves only at hop count > 0
+        fx, fy, theta = clock_force(clock[rows], compass[has], ctx.bb[p.signal][rows], p.c, p.period_base,
+                                    p.period_per_hop)
+        ctx.bb["force_x"][rows] += fx
+        ctx.bb["force_y"][rows] += fy
+        clock[rows] = theta
         return verdict(has)
 
 

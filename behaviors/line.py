@@ -28,10 +28,9 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.bt.context import all_rows
 from swarmbt.kernels.relative import relative_neighbourhood
 from swarmbt.neighbourhood import Heard
-from swarmbt.nodes import IndexArray, Node, NodeParams, TickContext, read_rows, register, status
+from swarmbt.nodes import IndexArray, Node, NodeParams, TickContext, all_rows, read_rows, register, status
 
 from ._util import spring
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt import pmath
+from swarmbt.kernels import pmath
 from swarmbt.nodes import GradientRef, IndexArray, KeySpec, Node, NodeParams, TickContext, register, verdict
 
 from ._conditions import TurnsCondition

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt import pmath
+from swarmbt.kernels import pmath
 from swarmbt.nodes import (
     GradientRef,
     IndexArray,

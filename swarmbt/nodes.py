@@ -36,7 +36,7 @@ node's imports do not change when the modules behind them move. The built-in nod
 from __future__ import annotations
 
 from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext, read_rows, write_rows
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows, read_rows, write_rows
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.bt.refs import FloodRef, GradientRef, PhaseRef, Reference, RoleRef, SignalRef
 from swarmbt.bt.status import constant, verdict
@@ -56,6 +56,7 @@ __all__ = [
     "SignalRef",
     "TickContext",
     "WorldInfo",
+    "all_rows",
     "constant",
     "read_rows",
     "register",

@@ -23,6 +23,12 @@ different robots, worlds and runs would share (and leak) keys, and its clients a
 globally forever. Robots' blackboards are the columnar :class:`~swarmbt.bt.context.Blackboard`
 rows that the nodes already read and write through the ``TickContext``.
 
+**The reference kernels.** Ticks and halts run inside :func:`swarmbt.kernels.reference_kernels`:
+the nodes' kernels (steering, springs, the clock force, the portable math, the pair reductions) run
+their plain NumPy references here, the per-robot code a reader checks, while the batched executor
+runs the compiled twins. So the tests that hold the two executors equal hold the twins to their
+references on whole scenarios too.
+
 Trees are built lazily, on a robot's first tick: building is a one-off cost, and rows that are
 never ticked (robots in another phase) never pay it.
 """
@@ -43,6 +49,7 @@ from swarmbt.bt.context import IndexArray, KeySpec, TickContext
 from swarmbt.bt.leaves import NodeStatusError, instantiate_leaves, merge_blackboard_keys
 from swarmbt.bt.node import Node, WorldInfo
 from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, iter_nodes
+from swarmbt.kernels import reference_kernels
 
 _SIMPLE: dict[str, type[py_trees.decorators.Decorator]] = {
     "inverter": py_trees.decorators.Inverter,
@@ -299,20 +306,23 @@ class PyTreesRunner:
         return root
 
     def tick(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
+        """Tick each row's tree once, its nodes' kernels running their plain references."""
         self._ctx = ctx
         out = np.empty(len(idx), dtype=np.int8)
-        for i, row in enumerate(np.asarray(idx).tolist()):
-            root = self.tree(row)
-            root.tick_once()
-            out[i] = st.FROM_PY_TREES[root.status]
+        with reference_kernels():
+            for i, row in enumerate(np.asarray(idx).tolist()):
+                root = self.tree(row)
+                root.tick_once()
+                out[i] = st.FROM_PY_TREES[root.status]
         return out
 
     def halt(self, ctx: TickContext, idx: IndexArray) -> None:
         self._ctx = ctx
-        for row in np.asarray(idx).tolist():
-            root = self._roots[row]
-            if root is not None and root.status != Status.INVALID:
-                root.stop(Status.INVALID)
+        with reference_kernels():
+            for row in np.asarray(idx).tolist():
+                root = self._roots[row]
+                if root is not None and root.status != Status.INVALID:
+                    root.stop(Status.INVALID)
 
     def blackboard_keys(self) -> dict[str, KeySpec]:
         return dict(self._keys)

@@ -11,20 +11,25 @@ write and compile a kernel of one's own with the same rules.
 
 from __future__ import annotations
 
-from swarmbt.kernels._compile import ENV, MODE, compiled, reference_kernels, use_reference
+from swarmbt.kernels._compile import ENV, MODE, choose, compiled, reference_kernels, use_reference
 from swarmbt.kernels.clock import clock_force
+from swarmbt.kernels.reductions import segment_any, segment_counts, segment_min, segment_sums
 from swarmbt.kernels.search import neighbour_pairs
-from swarmbt.kernels.springs import pair_sums, spring_sums, spring_terms
+from swarmbt.kernels.springs import spring_sums, spring_terms
 from swarmbt.kernels.steering import steer
 
 __all__ = [
     "ENV",
     "MODE",
+    "choose",
     "clock_force",
     "compiled",
     "neighbour_pairs",
-    "pair_sums",
     "reference_kernels",
+    "segment_any",
+    "segment_counts",
+    "segment_min",
+    "segment_sums",
     "spring_sums",
     "spring_terms",
     "steer",

@@ -9,8 +9,8 @@ the two products).
 **The sum order.** A receiver's pairs come sorted by sender row ascending, and its sum is the
 sequential left fold from +0.0 (``acc = 0.0; for t in terms: acc += t``); no pairs give +0.0. That
 order is defined on the pairs alone, so a robot's sum is the same however the rows are batched.
-(``Heard.sum`` today emulates NumPy's pairwise order instead; in worlds of fewer than 8 robots the
-two agree, beyond that they may differ in the last bits.)
+The sums are :func:`swarmbt.kernels.reductions.segment_sums`'s, in both versions: the reference
+folds with ``segment_sums_reference``, the compiled loop calls the compiled twin.
 
 Pair arrays are CSR-like: ``indptr`` (receivers + 1,) with receiver ``k``'s pairs at
 ``indptr[k]:indptr[k + 1]``, as :class:`swarmbt.world.neighbours.Neighbours` and ``Heard`` hold them.
@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swarmbt.kernels._compile import choose, compiled
+from swarmbt.kernels.reductions import _segment_sums_compiled, segment_sums_reference
 
 F64 = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -33,45 +34,6 @@ def _f64(x: ArrayLike) -> F64:
 
 def _indptr(indptr: ArrayLike) -> IntArray:
     return np.ascontiguousarray(indptr, dtype=np.intp)
-
-
-# -- per-receiver sums -----------------------------------------------------------------------------------
-
-
-def pair_sums_reference(indptr: ArrayLike, terms: ArrayLike) -> F64:
-    """Per receiver, its pairs' ``terms`` added one by one from +0.0 in pair order.
-
-    One NumPy addition per depth: the first pair of every receiver that has one, then the second,
-    and so on, which is each receiver's sequential fold.
-    """
-    ptr = _indptr(indptr)
-    values = _f64(terms)
-    start, count = ptr[:-1], np.diff(ptr)
-    acc = np.zeros(len(count))
-    for depth in range(int(count.max()) if len(count) else 0):
-        has = np.flatnonzero(count > depth)
-        acc[has] += values.take(start.take(has) + depth)
-    return acc
-
-
-@compiled
-def _pair_sums_loop(indptr: IntArray, terms: F64) -> F64:
-    m = len(indptr) - 1
-    out = np.empty(m)
-    for k in range(m):
-        acc = 0.0
-        for p in range(indptr[k], indptr[k + 1]):
-            acc += terms[p]
-        out[k] = acc
-    return out
-
-
-def _pair_sums_compiled(indptr: ArrayLike, terms: ArrayLike) -> F64:
-    return _pair_sums_loop(_indptr(indptr), _f64(terms))
-
-
-pair_sums = choose(pair_sums_reference, _pair_sums_compiled)
-"""``pair_sums(indptr, terms) -> (receivers,)``: each receiver's terms folded left from +0.0."""
 
 
 # -- the spring ------------------------------------------------------------------------------------------
@@ -119,13 +81,14 @@ def spring_sums_reference(
     comm_range: float,
 ) -> tuple[F64, F64]:
     """Per receiver, the spring summed over its pairs where ``links`` holds: the pairs kept, their
-    :func:`spring_terms_reference`, and :func:`pair_sums_reference` of each component."""
+    :func:`spring_terms_reference`, and both components folded by ``segment_sums_reference``."""
     keep = np.flatnonzero(np.asarray(links, dtype=np.bool_))
     ptr = np.searchsorted(keep, _indptr(indptr))  # the kept pairs before each receiver's first
     tx, ty = spring_terms_reference(
         _f64(rel_x).take(keep), _f64(rel_y).take(keep), _f64(distance).take(keep), a, b, comm_range
     )
-    return pair_sums_reference(ptr, tx), pair_sums_reference(ptr, ty)
+    sums = segment_sums_reference(np.stack([tx, ty]), ptr)
+    return sums[0], sums[1]
 
 
 @compiled
@@ -140,20 +103,14 @@ def _spring_sums_loop(
     comm_range: float,
 ) -> tuple[F64, F64]:
     pull = a / comm_range
-    m = len(indptr) - 1
-    fx = np.empty(m)
-    fy = np.empty(m)
-    for r in range(m):
-        sx = 0.0
-        sy = 0.0
-        for p in range(indptr[r], indptr[r + 1]):
-            if links[p]:
-                k = pull - b / distance[p]
-                sx += k * rel_x[p]
-                sy += k * rel_y[p]
-        fx[r] = sx
-        fy[r] = sy
-    return fx, fy
+    terms = np.zeros((2, len(distance)))  # a pair left out adds +0.0, which changes no sum
+    for p in range(len(distance)):
+        if links[p]:
+            k = pull - b / distance[p]
+            terms[0, p] = k * rel_x[p]
+            terms[1, p] = k * rel_y[p]
+    sums = _segment_sums_compiled(terms, indptr)
+    return sums[0], sums[1]
 
 
 def _spring_sums_compiled(
@@ -183,8 +140,6 @@ spring_sums = choose(spring_sums_reference, _spring_sums_compiled)
 the spring summed over the pairs where ``links`` holds, in the sum order of the module docstring."""
 
 __all__ = [
-    "pair_sums",
-    "pair_sums_reference",
     "spring_sums",
     "spring_sums_reference",
     "spring_terms",

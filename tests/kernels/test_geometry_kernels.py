@@ -51,16 +51,6 @@ TWINS = settings(max_examples=50)
 
 
 @TWINS
-@given(csr(), st.data())
-def test_pair_sums_twin_is_the_reference(indptr: np.ndarray, data: st.DataObject) -> None:
-    terms = _floats(data.draw, int(indptr[-1]), st.floats(allow_nan=False, allow_infinity=False, width=64))
-    with np.errstate(over="ignore"):
-        got = springs.pair_sums(indptr, terms)
-        assert _same(got, springs.pair_sums_reference(indptr, terms))
-    assert all(np.signbit(v) is np.False_ for v in got[np.diff(indptr) == 0])  # empty: +0.0
-
-
-@TWINS
 @given(csr(), st.data(), st.floats(0, 5), st.floats(0, 5), st.floats(0.1, 10))
 def test_spring_twins_are_the_references(indptr: np.ndarray, data: st.DataObject, a: float, b: float,
                                          comm_range: float) -> None:

@@ -26,7 +26,7 @@ ALL_KERNELS = """
 import hashlib, sys
 import numpy as np
 import numba
-from swarmbt.kernels import clock, pmath, search, springs, steering
+from swarmbt.kernels import clock, pmath, reductions, search, springs, steering
 
 rng = np.random.default_rng(424242)
 x = np.concatenate([rng.integers(0, 2**64, 4096, dtype=np.uint64).view(np.float64), rng.uniform(-30, 30, 4096)])
@@ -47,7 +47,7 @@ with np.errstate(all="ignore"):
     out = [
         *pmath.sincos(x), pmath.atan2(y, x), pmath.wrap_angle(x), pmath.hypot(y, x), pmath.log(x),
         *search.neighbour_pairs(pos, 0.4),
-        springs.pair_sums(indptr, rel_x),
+        *reductions.segment_sums(np.stack([rel_x, rel_y]), indptr),
         *springs.spring_sums(indptr, rel_x, rel_y, dist, links, 1.0, 0.5, 1.0),
         *clock.clock_force(want * 30, want, counts, 0.3, 600.0, 200.0),
         *steering.steer(indptr, bearing, blocked, want, side, spun, 0.4),

@@ -3,17 +3,20 @@ batch, and the spring sum is the fold the neighbourhood API defines.
 
 The spring of ``spring_force`` and ``line_spring`` is summed over pairs (:func:`spring`) one by one
 in sender order from +0.0 (unheard senders would add 0.0, which changes no such sum); the
-steering candidates of ``follow_gradient`` are scored per (robot, body) pair (``_steer_pairs``)
-with a shortcut when every robot has one pair. Both executors run them, so neither may depend on
-the batch.
+steering of ``follow_gradient`` (:func:`swarmbt.kernels.steering.steer`) scores its candidates per
+(robot, body) pair, the NumPy reference with a maximum over each robot's bodies. Both executors run
+them, so neither may depend on the batch.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import pytest
 
-from swarmbt.behaviors._util import _steer_pairs, spring
+from swarmbt.behaviors._util import spring
+from swarmbt.kernels import steering
 from swarmbt.testing import NodeHarness
 
 RNG = np.random.default_rng(20261212)
@@ -58,25 +61,23 @@ def test_spring_is_the_fold_over_senders_and_the_same_for_each_row_alone(worlds:
         assert _bits(gx)[0] == _bits(fx)[r] and _bits(gy)[0] == _bits(fy)[r]
 
 
-def test_steer_same_for_one_pair_each_and_for_many() -> None:
-    """``_steer_pairs`` skips the per-robot maximum when every robot has one pair; a batch mixing
-    robots with one and several pairs must give each robot what it gets alone (the one-pair path)."""
+@pytest.mark.parametrize("steer", [steering.steer_reference, steering.steer])
+def test_steer_same_for_each_robot_alone_as_in_the_batch(steer: Callable[..., tuple[np.ndarray, np.ndarray]]) -> None:
+    """Robots touching one, several or no bodies, some blocked ahead, steered together, each get
+    what they get steered alone."""
     k = 60
-    per_robot = RNG.integers(1, 4, k)
+    per_robot = RNG.integers(0, 4, k)
     per_robot[RNG.random(k) < 0.4] = 1
-    rp = np.repeat(np.arange(k), per_robot)
-    bearings = RNG.uniform(-np.pi, np.pi, len(rp))
+    indptr = np.concatenate([[0], np.cumsum(per_robot)])
+    bearings = RNG.uniform(-np.pi, np.pi, int(indptr[-1]))
+    blocked = RNG.random(k) < 0.2
     want = RNG.uniform(-np.pi, np.pi, k)
     side = np.where(RNG.random(k) < 0.5, 1.0, -1.0)
-    spun = RNG.choice([-1.0, 0.0, 1.0], k)
-    hw = np.float64(0.4)
-    heading, spin = _steer_pairs(hw, want, side, rp, bearings, spun)
-    singles = 0
+    spun = RNG.choice([-1, 0, 1], k).astype(np.int8)
+    heading, spin = steer(indptr, bearings, blocked, want, side, spun, 0.4)
     for i in range(k):
-        mine = rp == i
         one = slice(i, i + 1)
-        h1, s1 = _steer_pairs(hw, want[one], side[one], np.zeros(int(mine.sum()), dtype=np.intp), bearings[mine],
-                              spun[one])
-        singles += int(mine.sum()) == 1
+        h1, s1 = steer(np.array([0, per_robot[i]]), bearings[indptr[i]:indptr[i + 1]], blocked[one], want[one],
+                       side[one], spun[one], 0.4)
         assert _bits(h1)[0] == _bits(heading)[i] and s1[0] == spin[i]
-    assert 0 < singles < k  # both paths were taken
+    assert (spin != 0).any() and (heading != want).any()  # some robots turned on the spot, some were steered
