@@ -70,8 +70,7 @@ class RandomWalk(Node):
     [-max_angle, max_angle]; it turns at most the hardware's ``max_turn`` per step while driving on,
     remembering the rest in the ``random_walk.turn`` key. When its obstacle sensor fires it turns on
     the spot by at least a quarter turn (continuing a turn it had started, else to a random side)
-    until the way ahead is clear. The robot has no compass, so all of this is relative to its own
-    heading.
+    until the way ahead is clear. All of it is relative to the robot's own heading (no compass).
     """
 
     name = "random_walk"
@@ -99,14 +98,13 @@ class RandomWalk(Node):
         u_new, u_angle = ctx.uniforms(self.stream, idx, (0, 1))
         turn = np.where(u_new < p.turn_chance, (2.0 * u_angle - 1.0) * np.float64(p.max_angle), turn)
 
-        # Free: ask for at most max_turn, which the world turns in one step at full speed, and keep
-        # the rest of the turn for later (none when it fits: turn - clip(turn) is then 0).
+        # Free: ask for at most max_turn (turned in one step at full speed), keep the rest for later.
         want = np.minimum(np.maximum(turn, -hw_turn), hw_turn)  # np.clip, for bounds that are not 0
         left = turn - want
         blocked = np.flatnonzero(read_rows(ctx.senses.obstacle_ahead, idx))
         if len(blocked):
-            # Blocked: ask for the direction straight behind, which the world turns on the spot by
-            # max_turn, after a turn of at least a quarter (the one started, else to a random side).
+            # Blocked: turn on the spot (ask for straight behind) toward a turn of at least a
+            # quarter: the one started, else one to a random side.
             t = turn[blocked]
             side = np.where(t > 0, 1.0, -1.0)
             still = np.flatnonzero(t == 0)
@@ -161,40 +159,38 @@ class FollowGradient(Node):
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
         heard = ctx.heard(idx)
-        # the target: the nearest of the neighbours heard with the least non-zero value
-        _, target = heard.least_nonzero(p.signal)
+        _, target = heard.least_nonzero(p.signal)  # the nearest of those heard with the least non-zero value
         hears = target >= 0
         arrived = read_rows(ctx.bb[p.signal], idx) == 1
         move = hears > arrived  # hears a value and has not arrived
-        out = np.add(hears, status.FAILURE, dtype=np.int8)  # RUNNING if it hears a value, else FAILURE
         spin = ctx.bb[FOLLOW_SPIN]
+        spin[idx[~move]] = 0
         mv = np.flatnonzero(move)
-        if len(mv) == 0:
-            spin[idx] = 0
-        else:
-            every = len(mv) == len(idx)
-            rows = idx if every else idx[mv]
-            dist = heard.pick(target[mv], "range")
+        if len(mv):
+            rows = idx if len(mv) == len(idx) else idx[mv]
             bearing = heard.pick(target[mv], "bearing")
-
-            body = np.float64(ctx.hardware.body_radius)
-            d_pass = np.float64(p.pass_distance) * body
-            span = d_pass - 2.0 * body  # from the pass distance down to contact
-            frac = np.minimum((d_pass - dist) / span, 1.0) if span > 0 else np.ones(len(rows))
-            frac = np.where(dist < d_pass, frac, 0.0)
             side = np.where(bearing >= 0, -1.0, 1.0)
+            frac = _veer(heard.pick(target[mv], "range"), p.pass_distance, ctx.hardware.body_radius)
             want = bearing + side * frac * HALF_PI
-
-            if not every:
-                spin[idx[~move]] = 0
-            heading = steer_clear(ctx, heard if every else ctx.heard(rows), want, side, spin)
+            heading = steer_clear(ctx, heard if rows is idx else ctx.heard(rows), want, side, spin)
             v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
             sin, cos = pmath.sincos(heading)
             ctx.set_motion(rows, v * cos, v * sin)
+        out = np.add(hears, status.FAILURE, dtype=np.int8)  # RUNNING if it hears a value, else FAILURE
         if arrived.any():
             ctx.set_motion(idx[arrived], 0.0, 0.0)
             out[arrived] = status.SUCCESS
         return out
+
+
+def _veer(dist: np.ndarray, pass_distance: float, body_radius: float) -> np.ndarray:
+    """How far a walker at range ``dist`` of its target veers off it, in quarter turns: 0 from
+    ``pass_distance`` body radii on, rising linearly to 1 at contact (two body radii)."""
+    body = np.float64(body_radius)
+    d_pass = np.float64(pass_distance) * body
+    span = d_pass - 2.0 * body  # from the pass distance down to contact
+    frac = np.minimum((d_pass - dist) / span, 1.0) if span > 0 else np.ones(len(dist))
+    return np.where(dist < d_pass, frac, 0.0)
 
 
 @register
@@ -205,22 +201,9 @@ class MoveAlongForce(Node):
     max_speed). Forces weaker than ``deadband`` give no motion, which stops a settled formation from
     jittering. With ``hold_at_nest`` robots touching the nest stand still -- the paper's "two robots
     directly next to the nest never move", which anchors the sweeper's line at the nest. Pullers are
-    never held: a puller pinned at the nest would pin the tip of the line to its root.
-
-    With ``nest_signal`` (the nest gradient) a robot at the nest holds only while it hears at most
-    ``nest_crowd`` other robots at the nest (those broadcasting 1 for that gradient): a crowd at the
-    nest, as at the start of a run, spreads out under the forces like everyone else until only the
-    anchors remain, instead of freezing and walling the pullers in.
-
-    With ``nest_leave_chance`` below 1, a group at the nest one larger than ``nest_crowd`` allows
-    leaves one robot at a time: each of its robots moves on with that chance a step and holds
-    otherwise. Counted alone, three robots at the nest each hear two others and all leave in the
-    same step, and the line loses its anchor (a beacon field with three beacons on the nest when the
-    colony switches to the sweeper then drifts off the nest, pullers first, until it lies against
-    the wall and never turns). With the coin flip -- the paper's own device against beacons that
-    would all leave at once -- the first robot to step off the nest leaves the other two hearing one
-    each, and they hold. A larger crowd (the start cluster) spreads as before, every robot moving:
-    holding anyone there pins the line while it unravels.
+    never held: a puller pinned at the nest would pin the tip of the line to its root. With
+    ``nest_signal`` a robot at the nest holds only while it hears few others there, and with
+    ``nest_leave_chance`` a small group leaves one robot at a time (:func:`_holds_at_nest`).
     """
 
     name = "move_along_force"
@@ -256,24 +239,47 @@ class MoveAlongForce(Node):
         # with no deadband no force is weaker than it (a length is never below 0)
         still = np.sqrt(fx * fx + fy * fy) < np.float64(p.deadband) if p.deadband > 0 else None
         if p.hold_at_nest:
-            touching_nest = np.asarray(read_rows(ctx.senses.at_nest, idx), dtype=bool)
-            hold = touching_nest & ~read_rows(ctx.bb["puller"], idx).astype(bool)
-            if p.nest_signal is not None:
-                h = np.flatnonzero(hold)  # only robots that would hold count the crowd at the nest
-                if len(h):
-                    heard = ctx.heard(idx[h])
-                    at_nest = heard.values(p.nest_signal) == 1
-                    crowd = heard.count(at_nest)
-                    hold[h] = crowd <= p.nest_crowd
-                    if p.nest_leave_chance < 1.0:
-                        # a robot's coin depends on (world, step, stream, robot) only, so drawing
-                        # it for the small groups alone gives every robot the same coin
-                        small = h[crowd == p.nest_crowd + 1]
-                        if len(small):
-                            hold[small] = ctx.uniform(self.stream, idx[small]) >= np.float64(p.nest_leave_chance)
+            hold = _holds_at_nest(ctx, idx, p, self.stream)
             still = hold if still is None else still | hold
         if still is None:
             ctx.set_motion(idx, gain * fx, gain * fy)
         else:
             ctx.set_motion(idx, np.where(still, 0.0, gain * fx), np.where(still, 0.0, gain * fy))
         return constant(status.RUNNING, len(idx))
+
+
+def _holds_at_nest(ctx: TickContext, idx: IndexArray, p: MoveAlongForce.Params, stream: int) -> np.ndarray:
+    """Per robot of ``idx``, whether ``move_along_force`` holds it at the nest.
+
+    A robot touching the nest holds unless it is a puller. With ``nest_signal`` (the nest gradient)
+    it holds only while it hears at most ``nest_crowd`` other robots at the nest (those broadcasting
+    1 for that gradient): a crowd at the nest, as at the start of a run, spreads out under the
+    forces like everyone else until only the anchors remain, instead of freezing and walling the
+    pullers in.
+
+    With ``nest_leave_chance`` below 1, a group at the nest one larger than ``nest_crowd`` allows
+    leaves one robot at a time: each of its robots moves on with that chance a step and holds
+    otherwise. Counted alone, three robots at the nest each hear two others and all leave in the
+    same step, and the line loses its anchor (a beacon field with three beacons on the nest when the
+    colony switches to the sweeper then drifts off the nest, pullers first, until it lies against
+    the wall and never turns). With the coin flip -- the paper's own device against beacons that
+    would all leave at once -- the first robot to step off the nest leaves the other two hearing one
+    each, and they hold. A larger crowd (the start cluster) spreads as before, every robot moving:
+    holding anyone there pins the line while it unravels.
+    """
+    touching_nest = np.asarray(read_rows(ctx.senses.at_nest, idx), dtype=bool)
+    hold = touching_nest & ~read_rows(ctx.bb["puller"], idx).astype(bool)
+    if p.nest_signal is None:
+        return hold
+    h = np.flatnonzero(hold)  # only robots that would hold count the crowd at the nest
+    if len(h):
+        heard = ctx.heard(idx[h])
+        crowd = heard.count(heard.values(p.nest_signal) == 1)
+        hold[h] = crowd <= p.nest_crowd
+        if p.nest_leave_chance < 1.0:
+            # a robot's coin depends on (world, step, stream, robot) only, so drawing it for the
+            # small groups alone gives every robot the same coin
+            small = h[crowd == p.nest_crowd + 1]
+            if len(small):
+                hold[small] = ctx.uniform(stream, idx[small]) >= np.float64(p.nest_leave_chance)
+    return hold
