@@ -9,8 +9,17 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.errors import SwarmBTError
-from swarmbt.nodes import IndexArray, Node, NodeParams, PhaseRef, TickContext, WorldInfo, register, verdict
+from swarmbt.nodes import (
+    IndexArray,
+    Node,
+    NodeParams,
+    PhaseRef,
+    SwarmBTError,
+    TickContext,
+    WorldInfo,
+    register,
+    verdict,
+)
 
 
 @register

@@ -40,7 +40,7 @@ from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows, read_
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.bt.refs import FloodRef, GradientRef, PhaseRef, Reference, RoleRef, SignalRef
 from swarmbt.bt.status import constant, verdict
-from swarmbt.errors import ScenarioError
+from swarmbt.errors import ScenarioError, SwarmBTError
 
 __all__ = [
     "FloodRef",
@@ -54,6 +54,7 @@ __all__ = [
     "RoleRef",
     "ScenarioError",
     "SignalRef",
+    "SwarmBTError",
     "TickContext",
     "WorldInfo",
     "all_rows",
