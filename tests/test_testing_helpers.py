@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import re
+import sys
+import types
 from pathlib import Path
 from typing import Any
 
@@ -468,7 +470,11 @@ def test_docs_worked_example_runs() -> None:
     section = text.split("## Writing and testing your own node", 1)[1]
     blocks = re.findall(r"```python\n(.*?)```", section, flags=re.S)
     assert len(blocks) >= 2
-    namespace: dict[str, Any] = {"__name__": "docs_example"}
+    # a module of its own, importable by name: the example compiles a kernel, and numba's on-disk cache
+    # finds a cached kernel's globals by importing its module
+    module = types.ModuleType("docs_example")
+    sys.modules["docs_example"] = module
+    namespace: dict[str, Any] = module.__dict__
     for block in blocks:
         exec(compile(block, str(DOCS), "exec", dont_inherit=True), namespace)  # as written: no future imports
     for name, fn in list(namespace.items()):
