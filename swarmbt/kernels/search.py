@@ -51,6 +51,10 @@ CELL_MARGIN = 1.0 + 2.0**-20
 
 
 _TINY = float(np.finfo(np.float64).tiny)
+_UNDERFLOW = 2.0**-536
+"""Below this, a coordinate difference squares to a subnormal or to zero, whose rounding error
+(up to 2**-1075) can admit a pair a little farther apart than the radius: the cells are widened by
+it so the grid still proposes every such pair (only worlds with radii near 1e-160 ever see it)."""
 
 
 def _positions(pos: ArrayLike, radius: float) -> tuple[F64, float]:
@@ -133,7 +137,7 @@ def _search(x: F64, y: F64, worlds: int, n: int, radius: float, limit: float) ->
         # about one robot a cell where the radius allows it: cells per axis at most ~sqrt(m)
         side = math.ceil(math.sqrt(float(m)))
         extent = max(x1 - x0, y1 - y0)
-        cell = max(radius * CELL_MARGIN, max(extent / side, _TINY))
+        cell = max(radius * CELL_MARGIN + _UNDERFLOW, max(extent / side, _TINY))
         nx = 1
         ny = 1
         if math.isfinite(cell):

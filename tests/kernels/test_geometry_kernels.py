@@ -9,6 +9,7 @@ than 8 robots: the recorded spring cases keep to those.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -96,6 +97,15 @@ def test_search_twin_is_the_reference(worlds: int, n: int, radius: float, spread
         pos[0, 0, data.draw(st.integers(0, 1))] = data.draw(st.sampled_from([np.nan, np.inf, -np.inf]))
     if n > 2:
         pos[-1, 1] = pos[-1, 2]  # two robots at one spot
+    assert _all_same(search.neighbour_pairs(pos, radius), search.neighbour_pairs_reference(pos, radius))
+
+
+@pytest.mark.parametrize("radius", [0.0, 5e-324, 1e-300, 1e-161, 1e-160])
+@pytest.mark.parametrize("x", [2.4e-257, 1e-300, 5e-324, 1e-160, 3e-162])
+def test_search_finds_pairs_whose_squared_distance_underflows(radius: float, x: float) -> None:
+    """Two robots 2.4e-257 apart are within a radius of 0 (their squared distance rounds to 0):
+    the grid must still put them in neighbouring cells."""
+    pos = np.array([[[0.0, 0.0], [x, 0.0], [0.0, x]]])
     assert _all_same(search.neighbour_pairs(pos, radius), search.neighbour_pairs_reference(pos, radius))
 
 
