@@ -13,12 +13,13 @@ imports it on first use). Modules group nodes by what they are about:
 * :mod:`.forces` -- ``spring_force``, ``clock_force``, ``clock_turns_at_least``, ``reset_clock``
 * :mod:`.line` -- ``line_spring``
 * :mod:`.line_turns` -- ``track_line``, ``line_turns_at_least``
+* :mod:`.switch` -- ``enabled`` (a tree parameter that turns an addition to the paper on or off)
 
 ``docs/behaviors.md`` documents every node and shows how to write and test your own.
 """
 
 from __future__ import annotations
 
-from . import chance, food, forces, line, line_turns, motion, phases, roles, senses, signals
+from . import chance, food, forces, line, line_turns, motion, phases, roles, senses, signals, switch
 
-__all__ = ["chance", "food", "forces", "line", "line_turns", "motion", "phases", "roles", "senses", "signals"]
+__all__ = ["chance", "food", "forces", "line", "line_turns", "motion", "phases", "roles", "senses", "signals", "switch"]

@@ -103,6 +103,9 @@ class ClockForce(Node):
         signal: GradientRef = Field(
             default="nest_gradient", description="gradient whose hop count lengthens the period"
         )
+        wait_for_nest: bool = Field(
+            default=True, description="the hand stands still at hop count 0 (false: it turns with T = period_base)"
+        )
 
     params: Params
 
@@ -132,7 +135,8 @@ class ClockForce(Node):
         # the hand only moves while the puller knows its place on the line: a puller cut off from
         # the nest gradient (hop count 0) cannot tell how long the line is, so its clock stops
         # rather than run at the fastest period and count turns the line never made
-        clock[rows] = np.where(hops > 0, theta + TWO_PI / self.period(hops), theta)
+        advance = theta + TWO_PI / self.period(hops)
+        clock[rows] = np.where(hops > 0, advance, theta) if p.wait_for_nest else advance
         return verdict(has)
 
 

@@ -245,6 +245,9 @@ class MoveAlongForce(Node):
             le=1.0,
             description="with nest_signal: chance a step that a robot of a crowd of nest_crowd + 2 moves on",
         )
+        leave_by_coin: bool = Field(
+            default=True, description="false: ignore nest_leave_chance (the whole crowd moves on, docs/ablation.md)"
+        )
 
     params: Params
 
@@ -265,7 +268,7 @@ class MoveAlongForce(Node):
                     at_nest = heard.values(p.nest_signal) == 1
                     crowd = heard.count(at_nest)
                     hold[h] = crowd <= p.nest_crowd
-                    if p.nest_leave_chance < 1.0:
+                    if p.nest_leave_chance < 1.0 and p.leave_by_coin:
                         # a robot's coin depends on (world, step, stream, robot) only, so drawing
                         # it for the small groups alone gives every robot the same coin
                         small = h[crowd == p.nest_crowd + 1]

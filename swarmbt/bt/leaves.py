@@ -24,8 +24,14 @@ class NodeStatusError(SwarmBTError):
 
 
 def leaf_stream(tree_name: str, position: str) -> int:
-    """The random stream of the leaf at ``position`` of tree ``tree_name``."""
-    return rng.stream_id(f"{tree_name}/{position}")
+    """The random stream of the leaf at ``position`` of tree ``tree_name``.
+
+    ``tree_name`` may be a phase's tree key with its parameter settings (``sweeper(spring_a=3.0)``):
+    the settings are left out, so a tree draws the same numbers at a place whatever its parameter
+    values, and two variants of a tree run on one seed are paired (docs/ablation.md).
+    """
+    plain = tree_name.partition("(")[0]
+    return rng.stream_id(f"{plain}/{position}")
 
 
 def instantiate_leaves(spec: TreeSpec, *, tree_name: str, world: WorldInfo) -> dict[str, Node]:

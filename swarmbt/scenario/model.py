@@ -430,9 +430,10 @@ def tree_key(name: str, settings: dict[str, Any]) -> str:
     """The name a phase's tree goes by in a loaded scenario: ``sweeper``, or with parameters set,
     ``sweeper(spring_a=3.0)``.
 
-    It keys the parsed trees and names the tree's random streams (``<key>/<position>``), so a tree
-    with other parameter values draws other numbers, while a tree with none set (or only defaults:
-    the loader drops those) is exactly the plain one.
+    It keys the parsed trees; the tree's random streams are named by the plain name alone
+    (``<name>/<position>``, :func:`swarmbt.bt.leaves.leaf_stream`), so a tree with other parameter
+    values draws the same numbers at each place, and a tree with none set (or only defaults: the
+    loader drops those) is exactly the plain one.
     """
     if not settings:
         return name

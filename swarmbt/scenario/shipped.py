@@ -59,7 +59,8 @@ def shipped() -> tuple[Shipped, ...]:
         description = str(data.get("description", "")) if isinstance(data, dict) else ""
         found.append(Shipped(path.stem, path, _kind(relative, data), " ".join(description.split())))
     order = {"scenario": 0, "sweep": 1, "include": 2}
-    return tuple(sorted(found, key=lambda s: (order[s.kind], s.name)))
+    # a name two files share (literal/sweeper beside sweeper) finds the one nearer the top first
+    return tuple(sorted(found, key=lambda s: (order[s.kind], s.name, len(s.path.relative_to(root).parts))))
 
 
 def find(name: str, kinds: tuple[str, ...] = ("scenario", "include", "sweep")) -> Path | None:

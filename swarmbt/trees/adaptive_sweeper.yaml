@@ -27,19 +27,33 @@ params:
     type: int
     default: 1000
     description: steps without hearing of a puller before a robot walks to find the line again
+  sweeping_flood:
+    type: bool
+    default: true
+    description: "switch: every robot of the sweeper phase floods 'sweeping' (a gradient robot hearing it switches); the paper's robots switch only on the walker gradient"
+  give_up_by_line:
+    type: bool
+    default: true
+    description: "switch: a puller counts the turns of the line it stands on (track_line); with it off it counts its clock's turns, the paper's 'as evaluated by the pullers' read plainly"
+  lost_puller_walk:
+    type: bool
+    default: true
+    description: "switch: a robot that hears of no puller for lost_steps random-walks until it does; the paper's sweepers always feel the springs"
 root:
   sequence:
-    - emit_flood: sweeping
+    - failure_is_success: {sequence: [{enabled: $sweeping_flood}, {emit_flood: sweeping}]}
     - selector:
         - label: "puller: the line swept twice without food -> give up"
           sequence:
             - is_puller
             - track_line: nest_gradient
-            - line_turns_at_least: $give_up_turns
+            - selector:
+                - sequence: [{enabled: $give_up_by_line}, {line_turns_at_least: $give_up_turns}]
+                - sequence: [{inverter: {enabled: $give_up_by_line}}, {clock_turns_at_least: $give_up_turns}]
             - emit_flood: give_up
         - label: "no puller heard of for a whole shortest turn: walk until one is"
           sequence:
-            - signal_zero_for: {signal: puller_gradient, steps: $lost_steps}
+            - sequence: [{enabled: $lost_puller_walk}, {signal_zero_for: {signal: puller_gradient, steps: $lost_steps}}]
             - signal_zero_for: {signal: food_gradient, steps: 1}
             - random_walk
         - subtree: sweeper

@@ -16,6 +16,14 @@ params:
     type: float
     default: 0.2
     description: chance each step that a crowded beacon becomes a walker
+  nest_anchor:
+    type: bool
+    default: true
+    description: "switch: a beacon touching the nest leaves only while it hears another beacon at the nest; the paper's nest beacons leave like any other"
+  food_anchor:
+    type: bool
+    default: true
+    description: "switch: a beacon touching the food never leaves, and a walker that finds food no beacon marks becomes its beacon; the paper has neither rule"
 root:
   sequence:
     - role_is: beacon
@@ -23,11 +31,12 @@ root:
         - label: "beacon -> walker: more than 4 beacons heard, 20 % a step"
           sequence:
             - hears_role: {role: beacon, at_least: $beacon_crowd}
-            - inverter: at_food
+            - selector: [{inverter: {enabled: $food_anchor}}, {inverter: at_food}]
             - label: "the nest keeps a beacon"
               selector:
                 - inverter: at_nest
                 - hears_signal: {signal: nest_gradient, at_most: 1}
+                - inverter: {enabled: $nest_anchor}
             - chance: $beacon_leave_chance
             - set_role: walker
         - hold_position

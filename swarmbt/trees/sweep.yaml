@@ -56,6 +56,26 @@ params:
     type: float
     default: 1
     description: full turns of a puller's clock without its line moving before it lets go of the springs
+  relative_springs:
+    type: bool
+    default: true
+    description: "switch: sum the springs over relative-neighbourhood links only; the paper sums over every robot heard"
+  pullers_apart:
+    type: bool
+    default: true
+    description: "switch: pullers leave each other out of their springs and block no link; the paper's pullers are ordinary robots of the spring sum"
+  line_stalled:
+    type: bool
+    default: true
+    description: "switch: a puller whose line has not moved for stall_turns lets go of the springs; the paper's pullers always feel them"
+  nest_coin:
+    type: bool
+    default: true
+    description: "switch: of three robots at the nest each moves on with nest_leave_chance a step; the paper has only 'two robots next to the nest never move' (with it off, all three move on)"
+  clock_waits_for_nest:
+    type: bool
+    default: true
+    description: "switch: a puller's clock stands still while it knows no nest gradient (hop count 0); the paper's clock always turns, with T from the puller's nest gradient"
 root:
   sequence:
     - set_role: beacon
@@ -64,12 +84,12 @@ root:
           sequence:
             - is_puller
             - failure_is_success: {track_line: nest_gradient}
-            - line_stalled: {turns: $stall_turns}
-        - line_spring: {a: $spring_a, b: $spring_b, relative: true, pullers_apart: true}
+            - sequence: [{enabled: $line_stalled}, {line_stalled: {turns: $stall_turns}}]
+        - line_spring: {a: $spring_a, b: $spring_b, relative: $relative_springs, pullers_apart: $pullers_apart}
     - failure_is_success:
         sequence:
           - is_puller
           - clock_force: {c: $clock_c, period_base: $clock_period_base, period_per_hop: $clock_period_per_hop,
-                          signal: nest_gradient}
+                          signal: nest_gradient, wait_for_nest: $clock_waits_for_nest}
     - move_along_force: {gain: $move_gain, nest_signal: nest_gradient, nest_crowd: $nest_crowd,
-                         nest_leave_chance: $nest_leave_chance}
+                         nest_leave_chance: $nest_leave_chance, leave_by_coin: $nest_coin}

@@ -18,6 +18,18 @@ params:
     type: float
     default: 0.2
     description: chance each step that a walker at the nest, hearing no beacon there, becomes one
+  walker_join_rule:
+    type: bool
+    default: true
+    description: "switch: a walker joins the beacons only if one of them relays the nest gradient; the paper's walker joins on the count alone"
+  nest_beacons:
+    type: bool
+    default: true
+    description: "switch: a walker at the nest that hears no beacon there becomes one (nest_beacon_chance a step); the paper has no such rule (its walkers become beacons on the count alone)"
+  food_anchor:
+    type: bool
+    default: true
+    description: "switch: a beacon touching the food never leaves, and a walker that finds food no beacon marks becomes its beacon; the paper has neither rule"
 root:
   sequence:
     - role_is: walker
@@ -31,18 +43,18 @@ root:
                 - random_walk
         - label: "found food nobody marks: stay as its beacon"
           sequence:
-            - at_food
+            - sequence: [{enabled: $food_anchor}, at_food]
             - inverter: {hears_signal: food_gradient}
             - set_role: beacon
         - pick_up_food
         - label: "walker -> beacon: only 1 or 2 beacons heard, and they know the way to the nest"
           sequence:
             - hears_role: {role: beacon, at_least: $walker_join_min, at_most: $walker_join_max}
-            - hears_signal: nest_gradient
+            - selector: [{inverter: {enabled: $walker_join_rule}}, {hears_signal: nest_gradient}]
             - set_role: beacon
         - label: "nest beacons: at the nest, no beacon there yet"
           sequence:
-            - at_nest
+            - sequence: [{enabled: $nest_beacons}, at_nest]
             - inverter: {hears_signal: {signal: nest_gradient, at_most: 1}}
             - chance: $nest_beacon_chance
             - set_role: beacon
