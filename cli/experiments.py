@@ -219,6 +219,15 @@ CapStepsOpt = Annotated[
         show_default=False,
     ),
 ]
+VariantOpt = Annotated[
+    str,
+    typer.Option(
+        "--variant",
+        help="Which model runs the evaluation: shipped, or literal (the paper as written: every "
+        "addition switched off, docs/ablation.md).",
+        metavar="NAME",
+    ),
+]
 
 
 # -- sweep ----------------------------------------------------------------------------------------------
@@ -841,6 +850,7 @@ def reproduce(
     plots: PlotsOpt = None,
     as_json: JsonOpt = False,
     debug: DebugOpt = False,
+    variant: VariantOpt = "shipped",
 ) -> None:
     """Rerun a published evaluation and print our numbers beside the paper's.
 
@@ -851,7 +861,8 @@ def reproduce(
     synchronously the adaptive swarm's switches spread through it.
 
     A smoke test: `--runs 2 --distances 1,3 --steps 500` runs a few short worlds through the whole
-    pipeline in seconds.
+    pipeline in seconds. `--variant literal` runs the paper as written instead (scenarios/literal/:
+    every addition to the paper switched off, docs/ablation.md), into a database of its own.
 
     Example: `swarmbt reproduce hoff2010 --runs 100 --workers 2 --plots docs/img/hoff2010`
     """
@@ -859,7 +870,7 @@ def reproduce(
     from swarmbt.experiments.reproduce import compare, experiment, experiment_sweep, placement_edge
     from swarmbt.experiments.runner import default_db_path
 
-    exp = experiment(name)
+    exp = experiment(name, variant)
     loaded = experiment_sweep(exp, runs=runs, distances=_distances(distances), steps=steps)
     output.warnings(loaded.warnings)
     if db is not None:

@@ -20,7 +20,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -75,6 +75,8 @@ class Experiment:
     gradient: str = "gradient"
     sweeper: str = "sweeper"
     adaptive: str = "adaptive"
+    variant: str = "shipped"
+    """Which model runs: ``shipped``, or another set of its switches (``literal``: docs/ablation.md)."""
 
 
 HOFF2010 = Experiment(
@@ -92,16 +94,42 @@ HOFF2010 = Experiment(
 
 EXPERIMENTS: dict[str, Experiment] = {HOFF2010.name: HOFF2010}
 
+VARIANTS: dict[str, dict[str, Experiment]] = {
+    HOFF2010.name: {
+        "literal": replace(
+            HOFF2010,
+            sweep_file="hoff2010-literal-sweep.yaml",
+            gradient="literal-gradient",
+            sweeper="literal-sweeper",
+            adaptive="literal-adaptive",
+            variant="literal",
+            table={f"literal-{algorithm}": numbers for algorithm, numbers in HOFF2010.table.items()},
+        ),
+    },
+}
+"""Each experiment's other variants: the same evaluation on another set of the model's switches
+(``literal``: the paper as written, every addition off, scenarios/literal/)."""
 
-def experiment(name: str) -> Experiment:
-    """The experiment called ``name``; a :class:`ScenarioError` with a did-you-mean otherwise."""
+
+def experiment(name: str, variant: str = "shipped") -> Experiment:
+    """The experiment called ``name`` in ``variant``; a :class:`ScenarioError` with a did-you-mean otherwise."""
     try:
-        return EXPERIMENTS[name]
+        exp = EXPERIMENTS[name]
     except KeyError:
         raise ScenarioError(
             f"no experiment '{name}'; known: {', '.join(sorted(EXPERIMENTS))}",
             hint=did_you_mean(name, EXPERIMENTS),
         ) from None
+    if variant == exp.variant:
+        return exp
+    others = VARIANTS.get(name, {})
+    if variant not in others:
+        known = ", ".join([exp.variant, *sorted(others)])
+        raise ScenarioError(
+            f"experiment '{name}' has no variant '{variant}'; known: {known}",
+            hint=did_you_mean(variant, [exp.variant, *others]),
+        )
+    return others[variant]
 
 
 def sweep_path(exp: Experiment) -> Path:
