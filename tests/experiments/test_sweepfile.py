@@ -154,11 +154,14 @@ def test_reproduce_unknown_experiment_exits_2_with_a_suggestion() -> None:
 
 # the robustness and scaling studies expand to 279 and 195 cells: seconds to build and check them all
 HEAVY_SWEEPS = {"robustness-sweep", "scaling-sweep"}
+# the ablation's 1008 cells would take minutes: tests/test_switches_ablation.py loads one distance
+TOO_HEAVY = {"ablation-sweep"}
 
 
 @pytest.mark.parametrize(
     "path",
-    [pytest.param(p, marks=pytest.mark.slow) if p.stem in HEAVY_SWEEPS else p for p in sweep_files()],
+    [pytest.param(p, marks=pytest.mark.slow) if p.stem in HEAVY_SWEEPS else p
+     for p in sweep_files() if p.stem not in TOO_HEAVY],
     ids=lambda p: p.stem,
 )
 def test_every_shipped_sweep_file_loads(path: Path) -> None:
