@@ -72,17 +72,20 @@ def test_library_trees_declare_the_paper_constants_with_their_shipped_values() -
     assert {k: v["default"] for k, v in sweep.items()} == {
         "spring_a": 3.75, "spring_b": 0.25, "clock_c": 0.125, "clock_period_base": 1000.0,
         "clock_period_per_hop": 1000.0, "move_gain": 0.5, "nest_crowd": 1, "nest_leave_chance": 0.5,
-        "stall_turns": 1.0,
+        "stall_turns": 1.0, "relative_springs": True, "pullers_apart": True, "line_stalled": True,
+        "nest_coin": True, "clock_waits_for_nest": True,
     }
     assert {k: v["default"] for k, v in describe_tree("beacon")["params"].items()} == {
-        "beacon_crowd": 5, "beacon_leave_chance": 0.2,
+        "beacon_crowd": 5, "beacon_leave_chance": 0.2, "nest_anchor": True, "food_anchor": True,
     }
     assert {k: v["default"] for k, v in describe_tree("walker")["params"].items()} == {
-        "walker_join_min": 1, "walker_join_max": 2, "nest_beacon_chance": 0.2,
+        "walker_join_min": 1, "walker_join_max": 2, "nest_beacon_chance": 0.2, "walker_join_rule": True,
+        "nest_beacons": True, "food_anchor": True,
     }
     # a tree exposes its subtrees' parameters: sweeper declares none itself
     assert set(describe_tree("sweeper")["params"]) == set(sweep) | {
         "beacon_crowd", "beacon_leave_chance", "walker_join_min", "walker_join_max", "nest_beacon_chance",
+        "nest_anchor", "food_anchor", "walker_join_rule", "nest_beacons",
     }
 
 
@@ -105,8 +108,8 @@ def test_defaults_fill_the_node_parameters_as_the_literal_values_did() -> None:
         "c": 0.125, "period_base": 1000.0, "period_per_hop": 1000.0,
     }
     assert isinstance(_param(spec, "clock_force", "period_base"), float)
-    # the parameters a tree sets are the ones it set before it had parameters
-    assert clock.model_fields_set == {"c", "period_base", "period_per_hop", "signal"}
+    # the parameters a tree sets are the ones it set before it had parameters, and its switch
+    assert clock.model_fields_set == {"c", "period_base", "period_per_hop", "signal", "wait_for_nest"}
 
 
 # -- setting parameters from a phase ------------------------------------------------------------------

@@ -119,7 +119,10 @@ def test_docs_table_lists_each_trees_own_parameters_with_their_defaults() -> Non
         shown = dict(re.findall(r"`(\w+)` \(([^)]+)\)", rows[name]))
         assert set(shown) == set(own), name
         for pname, default in own.items():
-            assert float(shown[pname]) == default, (name, pname)
+            if isinstance(default, bool):
+                assert shown[pname] == str(default).lower(), (name, pname)
+            else:
+                assert float(shown[pname]) == default, (name, pname)
 
 
 # -- show ------------------------------------------------------------------------------------------------
