@@ -17,9 +17,12 @@ alone change it, not the model): ``python scripts/make_golden.py`` prints both.
 
 from __future__ import annotations
 
-MODEL_VERSION = 2
-"""Version 2: every sum over the pairs a robot heard is the left fold of its terms in sender order
-(version 1, swarmbt 0.2.0, added them in the dense matrices' pairwise order)."""
+MODEL_VERSION = 3
+"""Version 3: an adaptive puller gives up only while it hears no food gradient (the paper's "still
+has not found food"); none of the golden worlds gives up, so their digests did not move, but long
+adaptive runs that gave up beside food do. Version 2: every sum over the pairs a robot heard is the
+left fold of its terms in sender order (version 1, swarmbt 0.2.0, added them in the dense
+matrices' pairwise order)."""
 
 GOLDEN_FINGERPRINT = "e5fe8cc887e1be75629708d88ca1448567e3f4dc3954236d1f1af8de683340af"
 """:func:`swarmbt.golden.fingerprint` of the golden digests that :data:`MODEL_VERSION` gives."""

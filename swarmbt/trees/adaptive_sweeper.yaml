@@ -6,7 +6,8 @@
 # gradient alive for the rest). And when a puller has seen the line it stands on turn twice round
 # the nest (measured with its compass and the bearing to its neighbour nearer the nest, not read
 # off its clock: a line that lags its clock or stands still has not swept), it floods give_up,
-# which moves every robot that hears it to the random-walk phase.
+# which moves every robot that hears it to the random-walk phase -- unless it hears of food (its
+# own food gradient is not 0): the paper's "swept the world twice and still has not found food".
 #
 # A robot that has heard of no puller (puller_gradient, relayed by every robot) for as long as the
 # shortest turn of the clock takes is in a part of the colony that no puller can pull: a robot cut
@@ -50,6 +51,8 @@ root:
             - selector:
                 - sequence: [{enabled: $give_up_by_line}, {line_turns_at_least: $give_up_turns}]
                 - sequence: [{inverter: {enabled: $give_up_by_line}}, {clock_turns_at_least: $give_up_turns}]
+            - label: "and still has not found food (the paper's test): no food gradient heard"
+              signal_zero_for: {signal: food_gradient, steps: 1}
             - emit_flood: give_up
         - label: "no puller heard of for a whole shortest turn: walk until one is"
           sequence:
