@@ -101,6 +101,9 @@ class ClockForce(Node):
         signal: GradientRef = Field(
             default="nest_gradient", description="gradient whose hop count lengthens the period"
         )
+        wait_for_nest: bool = Field(
+            default=True, description="the hand stands still at hop count 0 (false: it turns with T = period_base)"
+        )
 
     params: Params
 
@@ -115,7 +118,7 @@ class ClockForce(Node):
         clock = ctx.bb[CLOCK_ANGLE]
         # the force points at θ + π/2 − heading in the robot's frame; θ moves only at hop count > 0
         fx, fy, theta = clock_force(clock[rows], compass[has], ctx.bb[p.signal][rows], p.c, p.period_base,
-                                    p.period_per_hop)
+                                    p.period_per_hop, p.wait_for_nest)
         ctx.bb["force_x"][rows] += fx
         ctx.bb["force_y"][rows] += fy
         clock[rows] = theta

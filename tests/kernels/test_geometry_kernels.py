@@ -67,13 +67,17 @@ def test_spring_twins_are_the_references(indptr: np.ndarray, data: st.DataObject
 
 
 @TWINS
-@given(st.integers(0, 8), st.data(), st.floats(0, 2), st.floats(1, 1e3), st.floats(0, 1e3))
-def test_clock_twin_is_the_reference(m: int, data: st.DataObject, c: float, base: float, per_hop: float) -> None:
+@given(st.integers(0, 8), st.data(), st.floats(0, 2), st.floats(1, 1e3), st.floats(0, 1e3), st.booleans())
+def test_clock_twin_is_the_reference(
+    m: int, data: st.DataObject, c: float, base: float, per_hop: float, wait: bool
+) -> None:
     theta = _floats(data.draw, m, st.floats(-1e4, 1e4))
     heading = _floats(data.draw, m, st.floats(-10, 10))
     hops = data.draw(hnp.arrays(np.int32, m, elements=st.integers(0, 60)))
-    args = (theta, heading, hops, c, base, per_hop)
+    args = (theta, heading, hops, c, base, per_hop, wait)
     assert _all_same(clock.clock_force(*args), clock.clock_force_reference(*args))
+    if not wait:  # the paper's clock turns at every hop count
+        assert np.all(clock.clock_force_reference(*args)[2][hops == 0] != theta[hops == 0])
 
 
 @TWINS
