@@ -4,4 +4,4 @@ without importing the package's top (``swarmbt/__init__.py`` reaches up to :mod:
 Not the model version (:mod:`swarmbt.model_version`), which moves with trajectories, not releases.
 """
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"
