@@ -12,6 +12,15 @@ range, or link by link) -- and ticks the node the way the executors do::
     statuses = h.tick()                                  # one status per robot
     assert h.bb["cmd_x"][0] > 0
 
+A situation the world would take many steps to reach is set by hand: :meth:`Harness.set_signal`
+gives robots a gradient's value together with the counters the world keeps for it (``steps`` steps
+at that value), ``sense(compass=...)`` a heading, ``pullers=`` the robots with a compass, and
+``set`` any blackboard key (``clock_angle``, ``line_angle``, …). :class:`TreeHarness` finds
+``subtree:`` names in the tree library too, so a shipped tree runs with its parameters set::
+
+    h = TreeHarness({"subtree": {"name": "sweep", "with": {"line_stalled": False}}},
+                    robots=5, pullers=[0, 1], signals={"nest_gradient": "gradient"})
+
 Parameters go through the node's ``Params`` exactly as in a tree file (a bare scalar fills the
 ``primary`` parameter), and ``setup`` checks them against the harness's world, so a test sees the
 same errors a scenario would. Each tick also checks the node's side of the contract: one ``int8``
@@ -40,9 +49,11 @@ from swarmbt.bt.context import Blackboard, IndexArray, KeySpec, Radio, Senses, T
 from swarmbt.bt.node import REGISTRY, Node, NodeParams, Registry, WorldInfo
 from swarmbt.bt.runner import ExecutorKind, TreeRunner, build_runner
 from swarmbt.bt.scripted import IsolatedRegistry
-from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, parse_tree
+from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, iter_nodes, parse_tree
 from swarmbt.errors import KeyPath, ScenarioError, SwarmBTError, did_you_mean
+from swarmbt.scenario.checks import TreeLibrary
 from swarmbt.scenario.model import SwarmSpec
+from swarmbt.scenario.yamlsafe import PositionMap
 from swarmbt.world.geometry import ahead_of, left_of
 from swarmbt.world.layout import pullers_of
 from swarmbt.world.signals import signal_keys
@@ -287,6 +298,29 @@ class Harness:
                 col = getattr(self.senses, name)
                 col[idx] = self._column(values, len(idx), col.dtype)
 
+    def set_signal(self, name: str, values: ArrayLike, *, steps: int = 1, rows: ArrayLike | None = None) -> None:
+        """Give ``rows`` (default all) the value of signal ``name`` the world would leave after ``steps`` steps of it.
+
+        A gradient's hop count comes with the two counters the world keeps beside it:
+        ``<name>.zero_for`` is ``steps`` where the value is 0 and 0 elsewhere, ``<name>.nonzero_for``
+        the other way round -- what ``signal_zero_for`` and the phases' ``zero_for`` switches read.
+        So ``set_signal("puller_gradient", 0, steps=1000)`` is a robot that has heard of no puller
+        for 1000 steps. A flood keeps only its bit. The harness does not advance the counters from
+        step to step (the world does); robots send the values as they send any broadcast key.
+        """
+        kinds = self.world.signals
+        if name not in kinds:
+            hint = did_you_mean(name, kinds)
+            raise ValueError(f"no signal '{name}' in this harness (signals: {', '.join(sorted(kinds)) or 'none'})"
+                             + (f"; did you mean '{hint}'?" if hint else ""))
+        if steps < 1:
+            raise ValueError(f"a value is held for at least one step, not {steps}")
+        self.set(name, values, rows)
+        if kinds[name] == "gradient":
+            held = self.bb[name][self._rows(rows)]
+            self.set(f"{name}.zero_for", np.where(held == 0, steps, 0), rows)
+            self.set(f"{name}.nonzero_for", np.where(held == 0, 0, steps), rows)
+
     def place(self, poses: ArrayLike, world: int | None = None) -> None:
         """Put robots at ``(x, y[, heading])``: every robot of ``world``, or of every world (None).
 
@@ -518,10 +552,18 @@ class NodeHarness(Harness):
 
 
 def _resolver(subtrees: Mapping[str, Any]) -> Callable[[str, KeyPath], tuple[Any, KeyPath]]:
+    """Find ``subtree: NAME`` in ``subtrees`` first, then in the tree library, as a scenario does."""
+    library = TreeLibrary(subtrees, PositionMap())
+
     def resolve(name: str, path: KeyPath) -> tuple[Any, KeyPath]:
-        if name not in subtrees:
-            raise ScenarioError(f"unknown subtree '{name}'", path, hint=did_you_mean(name, subtrees))
-        return subtrees[name], ("trees", name)
+        known = library.names()
+        if name not in known:
+            raise ScenarioError(
+                f"unknown subtree '{name}' (not in subtrees= and not in the tree library)",
+                path,
+                hint=did_you_mean(name, known),
+            )
+        return library(name, path)
 
     return resolve
 
@@ -530,9 +572,12 @@ class TreeHarness(Harness):
     """A whole tree ticked for hand-made robots by one of the real executors.
 
     ``tree`` is what a scenario's ``trees:`` entry holds (parsed and checked by the tree loader,
-    with ``subtrees`` resolving ``subtree: <name>``) or an already parsed ``TreeSpec``; ``executor``
-    is ``batched`` or ``py_trees``. :meth:`tick` ticks the root once per step; ``runner`` gives the
-    executor itself (``runner.node_statuses()`` for every node's last status). A tree's running
+    with ``subtrees`` resolving ``subtree: <name>`` before the tree library does) or an already
+    parsed ``TreeSpec``; a shipped tree with some parameters set is
+    ``{"subtree": {"name": "sweep", "with": {"line_stalled": False}}}``. ``executor``
+    is ``batched`` or ``py_trees``. :meth:`tick` ticks the root once per step; :meth:`status_of`
+    says which labelled branch ran for each robot, and ``runner`` gives the executor itself
+    (``runner.node_statuses()`` for every node's last status). A tree's running
     state lives in its executor, so a harness can be copied (and checked with
     :func:`assert_rows_independent`) only before its first tick.
     """
@@ -581,6 +626,23 @@ class TreeHarness(Harness):
         assert self.runner is not None
         self._ticked = True
         return self.runner.tick(ctx, idx)
+
+    def status_of(self, label: str) -> NDArray[np.int8]:
+        """Every row's last status of the node written with ``label:`` (or, if no node has that
+        label, of the one leaf of that node name): which branch of a tree ran, robot by robot.
+
+        Raises ``KeyError`` naming the labels there are when ``label`` picks out no node or several.
+        """
+        assert self.runner is not None
+        nodes = list(iter_nodes(self.spec))
+        found = [k for k, (_, spec) in enumerate(nodes) if spec.label == label]
+        if not found:
+            found = [k for k, (_, spec) in enumerate(nodes) if isinstance(spec, LeafSpec) and spec.node.name == label]
+        if len(found) != 1:
+            labels = sorted({spec.label for _, spec in nodes if spec.label})
+            what = "no node" if not found else f"{len(found)} nodes"
+            raise KeyError(f"{what} of {self.label} labelled or named {label!r} (labels: {labels})")
+        return np.asarray(self.runner.node_statuses()[found[0]], dtype=np.int8)
 
     def interrupt(self, rows: ArrayLike | None = None) -> None:
         """Halt the tree for ``rows`` (default all), as a phase switch does."""

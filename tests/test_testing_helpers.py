@@ -428,6 +428,77 @@ def test_tree_errors_are_the_loaders() -> None:
         TreeHarness({"subtree": "nowhere"})
 
 
+def test_set_signal_gives_a_gradient_its_counters_and_a_flood_its_bit() -> None:
+    h = NodeHarness("signal_zero_for", {"signal": "g", "steps": 1000}, robots=3,
+                    signals={"g": "gradient", "f": "flood"})
+    h.set_signal("g", [0, 2, 0], steps=1000)
+    assert h.bb["g"].tolist() == [0, 2, 0]
+    assert h.bb["g.zero_for"].tolist() == [1000, 0, 1000]
+    assert h.bb["g.nonzero_for"].tolist() == [0, 1000, 0]
+    assert h.tick().tolist() == [st.SUCCESS, st.FAILURE, st.SUCCESS]
+    h.set_signal("g", 0, steps=999, rows=[2])  # one row; the others keep theirs
+    assert h.bb["g.zero_for"].tolist() == [1000, 0, 999]
+    assert h.tick().tolist() == [st.SUCCESS, st.FAILURE, st.FAILURE]
+    assert h.messages()["g"].tolist() == [[0, 2, 0]]  # what the robots send
+    h.set_signal("f", [True, False, True])
+    assert h.bb["f"].tolist() == [True, False, True] and "f.zero_for" not in h.bb.specs
+
+
+def test_set_signal_refuses_unknown_signals_and_values_never_held() -> None:
+    h = NodeHarness("hold_position", robots=2, signals={"nest_gradient": "gradient"})
+    with pytest.raises(ValueError, match=r"no signal 'nest_gradiant'.*did you mean 'nest_gradient'"):
+        h.set_signal("nest_gradiant", 1)
+    with pytest.raises(ValueError, match="at least one step"):
+        h.set_signal("nest_gradient", 1, steps=0)
+
+
+@pytest.mark.parametrize("executor", ["batched", "py_trees"])
+def test_tree_harness_runs_library_trees_with_parameters_set(executor: ExecutorKind) -> None:
+    # the sweep tree: every robot a beacon, moving along its spring a*r/r_c - b times the gain 0.5
+    def sweep(**params: Any) -> TreeHarness:
+        h = TreeHarness({"subtree": {"name": "sweep", "with": params}}, executor=executor, robots=2,
+                        signals={"nest_gradient": "gradient"})
+        h.place([(0.0, 0.0, 0.0), (1.0, 0.0, 0.0)])
+        h.tick()
+        return h
+
+    shipped, stiff = sweep(), sweep(spring_a=7.5)
+    assert (shipped.bb["role"] == shipped.hardware.roles.index("beacon")).all()
+    comm_range = shipped.hardware.comm_range
+    assert shipped.bb["cmd_x"][0] == pytest.approx(0.5 * (3.75 / comm_range - 0.25))
+    assert stiff.bb["cmd_x"][0] == pytest.approx(0.5 * (7.5 / comm_range - 0.25))
+    # a subtree given by hand comes before the library's tree of the same name
+    mine = TreeHarness({"subtree": "sweep"}, subtrees={"sweep": "hold_position"}, robots=2)
+    mine.tick()
+    assert (mine.bb["role"] == mine.hardware.roles.index(mine.hardware.initial_role)).all()
+
+
+def test_tree_harness_library_errors_are_the_loaders() -> None:
+    with pytest.raises(ScenarioError) as err:
+        TreeHarness({"subtree": "sweeep"}, signals={"nest_gradient": "gradient"})
+    assert "not in the tree library" in str(err.value) and err.value.hint == "sweep"
+    with pytest.raises(ScenarioError, match="has no parameter"):
+        TreeHarness({"subtree": {"name": "sweep", "with": {"spring_aa": 1.0}}}, signals={"nest_gradient": "gradient"})
+
+
+@pytest.mark.parametrize("executor", ["batched", "py_trees"])
+def test_status_of_names_the_branch_each_robot_ran(executor: ExecutorKind) -> None:
+    tree = {"selector": [
+        {"label": "at the nest: hold", "sequence": ["at_nest", "hold_position"]},
+        "random_walk",
+    ]}
+    h = TreeHarness(tree, executor=executor, robots=3)
+    h.sense(at_nest=[True, False, True])
+    h.tick()
+    assert h.status_of("at the nest: hold").tolist() == [st.SUCCESS, st.FAILURE, st.SUCCESS]
+    assert h.status_of("random_walk").tolist() == [st.INVALID, st.RUNNING, st.INVALID]
+    with pytest.raises(KeyError, match=r"no node .* 'holding'.*at the nest: hold"):
+        h.status_of("holding")
+    twice = TreeHarness({"sequence": ["hold_position", "hold_position"]}, executor=executor)
+    with pytest.raises(KeyError, match="2 nodes"):
+        twice.status_of("hold_position")
+
+
 # -- checking node classes ---------------------------------------------------------------------------
 
 
