@@ -291,49 +291,8 @@ def test_adaptive_uses_the_gradient_phase_for_near_food() -> None:
     assert sum(r.found_in_phase == "gradient" for r in near) >= 3
 
 
-# -- lines that do not form (traced in docs/experiments.md) ------------------------------------
+# -- lines that do not form ----------------------------------------------------------------------
 #
-# Both failures were found in the 1 m radio range of the earlier defaults, and neither turns up in
-# the shipped 1.5 m world (adaptive, food at 2 m, seeds 0-99, 6000 steps: no puller stalls, no robot
-# loses both pullers). The rules stay, and these tests keep them working in the world that needs
-# them: the 1 m range with the sweep tree's stiffness of 2.5 per metre (a = 2.5 at r_c = 1 m).
-
-ONE_METRE = ("swarm.comm_range=1.0", "phases.sweeper.tree={name: adaptive_sweeper, with: {spring_a: 2.5}}")
-
-
-@pytest.mark.slow
-def test_pullers_caught_in_a_knot_at_the_nest_let_go_of_the_springs_and_pull_their_line_free() -> None:
-    # seed 90: the colony switches with both pullers beside the nest, the line forms round them,
-    # and for a whole turn of a puller's clock nothing moves; then they pull free and the line turns
-    sim = _sim("adaptive", [90], "world.food.distance=2.0", *ONE_METRE)
-    pullers = sim.bb["puller"].astype(bool)
-    for _ in range(2000):
-        sim.step()
-    assert (np.hypot(*sim.pos[0][pullers].T) < 0.6).all()  # beside the nest
-    held = sim.bb["line_angle"][pullers].copy()
-    stalled = False
-    for _ in range(5000):
-        sim.step()
-        stalled |= bool((sim.bb["clock_angle"] - sim.bb["stall_clock"] >= 2 * np.pi)[pullers].any())
-    assert stalled
-    assert sim.metrics.time_found[0] < 0
-    assert (np.hypot(*sim.pos[0][pullers].T) > 2.5).all()  # out on a line
-    assert (sim.bb["line_angle"][pullers] - held > np.pi / 2).all()  # which turns
-
-
-@pytest.mark.slow
-def test_sweepers_cut_off_from_both_pullers_walk_until_they_find_them() -> None:
-    # seed 15: both pullers stand in a beacon field cut off from the nest; the other thirteen
-    # switch to the sweeper without them, walk once they have heard of no puller for 1000 steps,
-    # bring the news of the sweep to the cut-off field, and the whole colony sweeps
-    sim = _sim("adaptive", [15], "world.food.distance=2.0", *ONE_METRE)
-    sweeper = sim.machine.names.index("sweeper")
-    walked = False
-    while sim.metrics.time_found[0] < 0 and sim.step_count < 12000:
-        sim.step()
-        lost = (sim.bb["puller_gradient.zero_for"] >= 1000) & (sim.bb["phase"] == sweeper)
-        walked |= bool(lost.any())
-    assert walked
-    result = sim.results()[0]
-    assert result.found_in_phase == "sweeper"
-    assert (sim.bb["phase"] == sweeper).all()
+# Both rules that rescue a line that does not form (line_stalled, lost_puller_walk) were found in
+# worlds of a 1 m radio range that no scenario ships; tests/test_line_rescues.py builds each one's
+# situation by hand and tests/test_switches_ablation.py runs each switch off and on in a shipped world.
