@@ -301,6 +301,9 @@ def test_the_digest_count_check_finds_a_stale_count() -> None:
 
 # "`spring_a` (3.75)", "`spring_a` is 3.75", "`spring_a` defaults to 3.75", "`spring_a`: 3.75"
 TREE_DEFAULT = re.compile(r"`(\w+)`(?: \(| is | defaults to |: )(-?\d+(?:\.\d+)?)\b")
+# docs/behaviors.md's "Parameters: `nest_crowd` (1) · ..." quote a node's defaults, which
+# tests/behaviors/test_registry_coverage.py checks against the node (a tree parameter may share the name)
+NODE_PARAMETERS = re.compile(r"Parameters: .*?(?=\n\n|\Z)", re.S)
 
 
 def test_every_tree_parameter_default_the_docs_quote_is_the_trees() -> None:
@@ -317,7 +320,10 @@ def test_every_tree_parameter_default_the_docs_quote_is_the_trees() -> None:
     for page in PAGES:
         if page.name == "history.md":  # dated entries quote the values of their day
             continue
-        for name, value in TREE_DEFAULT.findall(_without_code_blocks(page.read_text(encoding="utf-8"))):
+        text = _without_code_blocks(page.read_text(encoding="utf-8"))
+        if page.name == "behaviors.md":
+            text = NODE_PARAMETERS.sub("", text)
+        for name, value in TREE_DEFAULT.findall(text):
             if name in defaults:
                 checked += 1
                 if float(value) not in defaults[name]:

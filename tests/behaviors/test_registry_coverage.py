@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import importlib
 import json
+import math
+import re
 from pathlib import Path
 
 import pytest
@@ -62,14 +64,75 @@ def test_node_describes_itself(cls: type[Node]) -> None:
     json.dumps(d)  # `swarmbt behaviors --json` can print it
 
 
-@pytest.mark.parametrize("cls", LIBRARY, ids=ids)
-def test_node_is_documented_in_docs(cls: type[Node]) -> None:
+PARAMETER = re.compile(r"`(\w+)` \(([^()]*)\)")
+REQUIRED = object()
+"""What ``required`` in a parameter line stands for: no default."""
+
+
+def documented_parameters(section: str) -> dict[str, str] | None:
+    """``name -> what its parentheses say`` from a node section's parameter line
+    ("Parameters: `role` (required, primary) · `at_least` (0)", to the end of its paragraph), or
+    None when the section has none."""
+    if "Parameters: " not in section:
+        return None
+    line = " ".join(section.split("Parameters: ", 1)[1].split("\n\n", 1)[0].split())
+    return dict(PARAMETER.findall(line))
+
+
+def shown_default(text: str) -> object:
+    """The value a parameter line's default stands for: ``required``, ``none``, ``true``, ``π/8``,
+    a number or a `name`."""
+    text = text.split(":", 1)[0].strip()
+    words: dict[str, object] = {"required": REQUIRED, "none": None, "true": True, "false": False}
+    if text in words:
+        return words[text]
+    if text.startswith("π"):
+        return math.pi / float(text.removeprefix("π").removeprefix("/") or 1)
+    if text.startswith("`") and text.endswith("`"):
+        return text.strip("`")
+    return float(text)
+
+
+def section_of(cls: type[Node]) -> str:
     text = DOCS.read_text(encoding="utf-8")
     heading = f"### `{cls.name}`\n"
     assert heading in text, f"docs/behaviors.md has no section for {cls.name}"
-    section = text.split(heading, 1)[1].split("\n### ", 1)[0].split("\n## ", 1)[0]
-    for name in cls.Params.model_fields:
-        assert f"| `{name}` |" in section, f"{cls.name}.{name} is not in its docs table"
+    return text.split(heading, 1)[1].split("\n### ", 1)[0].split("\n## ", 1)[0]
+
+
+@pytest.mark.parametrize("cls", LIBRARY, ids=ids)
+def test_node_is_documented_in_docs(cls: type[Node]) -> None:
+    """Every parameter of every node is named in its section's parameter line, with the code's
+    default, and marked primary exactly when it is; the line names no parameter the node lacks."""
+    described = cls.describe()
+    documented = documented_parameters(section_of(cls))
+    if not described["params"]:
+        assert documented is None, f"{cls.name} has no parameters, yet its section lists some"
+        return
+    assert documented is not None, f"docs/behaviors.md: {cls.name}'s section has no 'Parameters: ' line"
+    assert list(documented) == [p["name"] for p in described["params"]], (
+        f"{cls.name}: its parameter line names {list(documented)}")
+    for p in described["params"]:
+        said, code = documented[p["name"]], p["default"]
+        default = shown_default(said.removesuffix(", primary"))
+        assert said.endswith(", primary") == (p["name"] == described["primary"]), f"{cls.name}.{p['name']}: primary?"
+        if p["required"]:
+            assert default is REQUIRED, f"{cls.name}.{p['name']} is required; the docs say ({said})"
+        elif isinstance(default, float) and not isinstance(code, bool):
+            assert default == pytest.approx(code), f"{cls.name}.{p['name']}: ({said}), the code {code!r}"
+        else:
+            assert default == code, f"{cls.name}.{p['name']}: ({said}), the code {code!r}"
+
+
+def test_a_stale_parameter_line_is_caught() -> None:
+    """The check above can fail: a line missing a parameter, or quoting another default."""
+    documented = documented_parameters("Text.\nParameters: `role` (required, primary) · `at_least` (2)\n\nMore.")
+    assert documented == {"role": "required, primary", "at_least": "2"}
+    assert shown_default(documented["at_least"]) != 0
+    assert shown_default("none: no bound") is None
+    assert shown_default("π/8") == pytest.approx(math.pi / 8)
+    assert shown_default("`nest_gradient`") == "nest_gradient"
+    assert documented_parameters("No parameters here.") is None
 
 
 def test_every_node_test_file_names_a_node() -> None:
