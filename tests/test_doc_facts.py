@@ -98,7 +98,7 @@ QUOTED: list[tuple[str, str, Callable[[], float]]] = [
      _shipped("adaptive", lambda m: m.signals["walker_gradient"].gradient.max_hops)),  # type: ignore[union-attr]
     ("calibration.md", r"\| cap \| " + NUMBER + r" steps \| gradient", _shipped("gradient", lambda m: m.steps)),
     ("calibration.md", r"\| cap \| " + NUMBER + r" steps \| two sweeps", _shipped("adaptive", lambda m: m.steps)),
-    ("calibration.md", r"Every shipped scenario stops a world " + NUMBER + " steps after food is first found",
+    ("calibration.md", r"\| `stop\.after_found` \| " + NUMBER + r" steps \(every shipped scenario\)",
      _paper(lambda m: m.stop.after_found)),  # type: ignore[arg-type, return-value]
     ("calibration-sweeper.md", r"radio range\s+r_c = " + NUMBER + " m", _paper(lambda m: m.swarm.comm_range)),
     ("calibration-sweeper.md", r"\| `a` \| " + NUMBER, _tree("sweep", "spring_a")),
@@ -153,7 +153,7 @@ docs/history.md, and new pages are outside the count."""
 TARGET_LINES = 3000
 """What the sixteen pages are to total."""
 
-CEILING_LINES = 3082
+CEILING_LINES = 3065
 """What they may total today: the target is not reached yet, and this ceiling only moves down
 (lower it whenever a change shortens the pages; never raise it)."""
 
