@@ -26,22 +26,29 @@ TWO_PI = float(np.float64(2.0 * np.pi))
 
 
 def clock_force_reference(
-    theta: ArrayLike, heading: ArrayLike, hops: ArrayLike, c: float, period_base: float, period_per_hop: float
+    theta: ArrayLike,
+    heading: ArrayLike,
+    hops: ArrayLike,
+    c: float,
+    period_base: float,
+    period_per_hop: float,
+    wait_for_nest: bool = True,
 ) -> tuple[F64, F64, F64]:
     """``(fx, fy, theta_next)`` per puller: c·cos and c·sin of θ + π/2 − heading, and θ + 2π/T where
-    hops > 0 (θ unchanged elsewhere)."""
+    hops > 0 (θ unchanged elsewhere; everywhere with ``wait_for_nest`` false, the paper's clock)."""
     th = np.asarray(theta, dtype=np.float64)
     h = np.asarray(hops)
     direction = th + np.float64(HALF_PI) - np.asarray(heading, dtype=np.float64)
     sin, cos = pmath.sincos(direction)
     cc = np.float64(c)
     period = np.float64(period_base) + np.float64(period_per_hop) * h.astype(np.float64)
-    return cc * cos, cc * sin, np.where(h > 0, th + np.float64(TWO_PI) / period, th)
+    moves = (h > 0) | (not wait_for_nest)
+    return cc * cos, cc * sin, np.where(moves, th + np.float64(TWO_PI) / period, th)
 
 
 @compiled
 def _clock_force_loop(
-    theta: F64, heading: F64, hops: F64, c: float, period_base: float, period_per_hop: float
+    theta: F64, heading: F64, hops: F64, c: float, period_base: float, period_per_hop: float, wait: bool
 ) -> tuple[F64, F64, F64]:
     m = len(theta)
     fx = np.empty(m)
@@ -51,7 +58,7 @@ def _clock_force_loop(
         sin, cos = sincos_scalar(theta[i] + HALF_PI - heading[i])
         fx[i] = c * cos
         fy[i] = c * sin
-        if hops[i] > 0:
+        if hops[i] > 0 or not wait:
             nxt[i] = theta[i] + TWO_PI / (period_base + period_per_hop * hops[i])
         else:
             nxt[i] = theta[i]
@@ -59,15 +66,22 @@ def _clock_force_loop(
 
 
 def _clock_force_compiled(
-    theta: ArrayLike, heading: ArrayLike, hops: ArrayLike, c: float, period_base: float, period_per_hop: float
+    theta: ArrayLike,
+    heading: ArrayLike,
+    hops: ArrayLike,
+    c: float,
+    period_base: float,
+    period_per_hop: float,
+    wait_for_nest: bool = True,
 ) -> tuple[F64, F64, F64]:
     th = np.ascontiguousarray(theta, dtype=np.float64).reshape(-1)
     hd = np.ascontiguousarray(heading, dtype=np.float64).reshape(-1)
     hp = np.ascontiguousarray(hops, dtype=np.float64).reshape(-1)  # hop counts: integers, exact
-    return _clock_force_loop(th, hd, hp, float(c), float(period_base), float(period_per_hop))
+    return _clock_force_loop(th, hd, hp, float(c), float(period_base), float(period_per_hop), bool(wait_for_nest))
 
 
 clock_force = choose(clock_force_reference, _clock_force_compiled)
-"""``clock_force(theta, heading, hops, c, period_base, period_per_hop) -> (fx, fy, theta_next)``."""
+"""``clock_force(theta, heading, hops, c, period_base, period_per_hop, wait_for_nest=True) ->
+(fx, fy, theta_next)``."""
 
 __all__ = ["clock_force", "clock_force_reference"]

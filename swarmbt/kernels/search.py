@@ -24,7 +24,23 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swarmbt.kernels._compile import choose, compiled
-from swarmbt.world.geometry import _sqrt_at_most
+
+
+def _sqrt_at_most(r: float) -> float:
+    """The largest float ``t`` with ``sqrt(t) <= r``: then ``sqrt(d2) <= r`` exactly when ``d2 <= t``.
+
+    IEEE square roots are correctly rounded and so monotone, which makes the comparison on squares
+    give the same answer, bit for bit, as the comparison on distances, without the square roots.
+    """
+    t = np.float64(r) * np.float64(r)
+    if not np.isfinite(t):
+        return float(t)
+    while (up := np.nextafter(t, np.inf)) != t and np.sqrt(up) <= r:
+        t = up
+    while t > 0 and np.sqrt(t) > r:
+        t = np.nextafter(t, -np.inf)
+    return float(t)
+
 
 F64 = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -35,6 +51,10 @@ CELL_MARGIN = 1.0 + 2.0**-20
 
 
 _TINY = float(np.finfo(np.float64).tiny)
+_UNDERFLOW = 2.0**-536
+"""Below this, a coordinate difference squares to a subnormal or to zero, whose rounding error
+(up to 2**-1075) can admit a pair a little farther apart than the radius: the cells are widened by
+it so the grid still proposes every such pair (only worlds with radii near 1e-160 ever see it)."""
 
 
 def _positions(pos: ArrayLike, radius: float) -> tuple[F64, float]:
@@ -117,7 +137,7 @@ def _search(x: F64, y: F64, worlds: int, n: int, radius: float, limit: float) ->
         # about one robot a cell where the radius allows it: cells per axis at most ~sqrt(m)
         side = math.ceil(math.sqrt(float(m)))
         extent = max(x1 - x0, y1 - y0)
-        cell = max(radius * CELL_MARGIN, max(extent / side, _TINY))
+        cell = max(radius * CELL_MARGIN + _UNDERFLOW, max(extent / side, _TINY))
         nx = 1
         ny = 1
         if math.isfinite(cell):

@@ -162,16 +162,15 @@ def test_a_runs_figures_survive_the_results_database(tmp_path: Path) -> None:
     assert all({"contact_latency", "never_contacted"} <= set(s) for s in back.switches) and back.switches
 
 
-def _flood_switches(executor: str, neighbours: str) -> list[list[dict[str, object]]]:
+def _flood_switches(executor: str) -> list[list[dict[str, object]]]:
     loaded = load_scenario_text(yaml.safe_dump(FLOOD), filename="flood.yaml", base_dir=Path("."))
-    sim = Simulation(loaded.model, loaded.trees, [3, 4], executor=executor, neighbours=neighbours)
+    sim = Simulation(loaded.model, loaded.trees, [3, 4], executor=executor)
     return [r.switches for r in sim.run()]
 
 
-def test_both_executors_and_both_geometries_give_the_same_figures() -> None:
-    batched = _flood_switches("batched", "dense")
-    assert _flood_switches("py_trees", "dense") == batched
-    assert _flood_switches("batched", "sparse") == batched
+def test_both_executors_give_the_same_figures() -> None:
+    batched = _flood_switches("batched")
+    assert _flood_switches("py_trees") == batched
     figures = [(s["contact_latency"], s["never_contacted"]) for world in batched for s in world]
     assert figures and all(f[0]["max"] is not None for f in figures)
     assert any(f[0]["max"] > 0 for f in figures), figures  # lost messages delay some robots
@@ -182,7 +181,6 @@ def test_dead_robots_are_left_out_and_a_deaf_one_is_never_contacted() -> None:
     faults = [{"mode": "complete", "robots": [0, 1, 2], "at": 1}, {"mode": "radio", "robots": [3], "from": 1}]
     doc = {**FLOOD, "faults": faults, "swarm": {**FLOOD["swarm"], "message_loss": 0.0}}
     loaded = load_scenario_text(yaml.safe_dump(doc), filename="faults.yaml", base_dir=Path("."))
-    for neighbours in ("dense", "sparse"):
-        (result,) = Simulation(loaded.model, loaded.trees, [3], neighbours=neighbours).run()
-        (switch,) = result.switches
-        assert (switch["robots"], switch["left_behind"], switch["never_contacted"]) == (8, 4, 1), switch
+    (result,) = Simulation(loaded.model, loaded.trees, [3]).run()
+    (switch,) = result.switches
+    assert (switch["robots"], switch["left_behind"], switch["never_contacted"]) == (8, 4, 1), switch
