@@ -153,9 +153,9 @@ docs/history.md, and new pages are outside the count."""
 TARGET_LINES = 3000
 """What the sixteen pages are to total."""
 
-CEILING_LINES = 3033
-"""What they may total today: the target is not reached yet, and this ceiling only moves down
-(lower it whenever a change shortens the pages; never raise it)."""
+CEILING_LINES = 3000
+"""What they may total: the target, reached. This ceiling only moves down (lower it whenever a
+change shortens the pages; never raise it)."""
 
 
 def _reference_lines() -> int:
