@@ -13,11 +13,8 @@ from tests.shipped import scenario_files
 
 # every shipped scenario runs in the slow tier (the fast one only loads them: tests/test_doc_links.py
 # validates each, and the paper's four are checked for their phase names below)
-_RUNS = [pytest.param(p, marks=pytest.mark.slow) if p.parent.name == "gallery" else p for p in scenario_files()]
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("path", _RUNS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", scenario_files(), ids=lambda p: p.stem)
 def test_scenario_runs_identically_on_both_executors(path: Path) -> None:
     sc = load_scenario(path)
     batched = run_seeds(sc.model, sc.trees, [3, 4], executor="batched", steps=60)
