@@ -11,6 +11,7 @@ from swarmbt.scenario.loader import load_scenario
 from swarmbt.sim import run_seeds
 from tests.shipped import scenario_files
 
+
 # every shipped scenario runs in the slow tier (the fast one only loads them: tests/test_doc_links.py
 # validates each, and the paper's four are checked for their phase names below)
 @pytest.mark.slow
