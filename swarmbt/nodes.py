@@ -36,11 +36,11 @@ node's imports do not change when the modules behind them move. The built-in nod
 from __future__ import annotations
 
 from swarmbt.bt import status
-from swarmbt.bt.context import IndexArray, KeySpec, TickContext, read_rows, write_rows
+from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows, read_rows, write_rows
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.bt.refs import FloodRef, GradientRef, PhaseRef, Reference, RoleRef, SignalRef
 from swarmbt.bt.status import constant, verdict
-from swarmbt.errors import ScenarioError
+from swarmbt.errors import ScenarioError, SwarmBTError
 
 __all__ = [
     "FloodRef",
@@ -54,8 +54,10 @@ __all__ = [
     "RoleRef",
     "ScenarioError",
     "SignalRef",
+    "SwarmBTError",
     "TickContext",
     "WorldInfo",
+    "all_rows",
     "constant",
     "read_rows",
     "register",

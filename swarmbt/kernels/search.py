@@ -54,10 +54,11 @@ CELL_MARGIN = 1.0 + 2.0**-20
 
 
 MIN_CELL = 2.0**-500
-"""Cells are never narrower than this. A pair whose offsets square to below the smallest float
-(``|dx|, |dy|`` under about 2**-537) has ``dx·dx + dy·dy == 0`` and so passes the exact test at
-any radius, 0 included, however far apart it is against the radius: cells at least this wide put
-such a pair in the same or adjacent cells."""
+"""Cells are never narrower than this. Coordinate differences below about 2**-537 square to a
+subnormal or to zero, whose rounding (up to 2**-1075) can let a pair pass the exact test though it
+is farther apart than the radius, or at any radius, 0 included, when the squares underflow to 0
+(a hypothesis case: radius 0, robots 2.4e-257 apart): cells at least this wide still put every
+such pair in the same or adjacent cells."""
 
 
 def _positions(pos: ArrayLike, radius: float) -> tuple[F64, float]:

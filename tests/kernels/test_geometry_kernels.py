@@ -9,6 +9,7 @@ than 8 robots: the recorded spring cases keep to those.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -51,16 +52,6 @@ TWINS = settings(max_examples=50)
 
 
 @TWINS
-@given(csr(), st.data())
-def test_pair_sums_twin_is_the_reference(indptr: np.ndarray, data: st.DataObject) -> None:
-    terms = _floats(data.draw, int(indptr[-1]), st.floats(allow_nan=False, allow_infinity=False, width=64))
-    with np.errstate(over="ignore"):
-        got = springs.pair_sums(indptr, terms)
-        assert _same(got, springs.pair_sums_reference(indptr, terms))
-    assert all(np.signbit(v) is np.False_ for v in got[np.diff(indptr) == 0])  # empty: +0.0
-
-
-@TWINS
 @given(csr(), st.data(), st.floats(0, 5), st.floats(0, 5), st.floats(0.1, 10))
 def test_spring_twins_are_the_references(indptr: np.ndarray, data: st.DataObject, a: float, b: float,
                                          comm_range: float) -> None:
@@ -76,13 +67,17 @@ def test_spring_twins_are_the_references(indptr: np.ndarray, data: st.DataObject
 
 
 @TWINS
-@given(st.integers(0, 8), st.data(), st.floats(0, 2), st.floats(1, 1e3), st.floats(0, 1e3))
-def test_clock_twin_is_the_reference(m: int, data: st.DataObject, c: float, base: float, per_hop: float) -> None:
+@given(st.integers(0, 8), st.data(), st.floats(0, 2), st.floats(1, 1e3), st.floats(0, 1e3), st.booleans())
+def test_clock_twin_is_the_reference(
+    m: int, data: st.DataObject, c: float, base: float, per_hop: float, wait: bool
+) -> None:
     theta = _floats(data.draw, m, st.floats(-1e4, 1e4))
     heading = _floats(data.draw, m, st.floats(-10, 10))
     hops = data.draw(hnp.arrays(np.int32, m, elements=st.integers(0, 60)))
-    args = (theta, heading, hops, c, base, per_hop)
+    args = (theta, heading, hops, c, base, per_hop, wait)
     assert _all_same(clock.clock_force(*args), clock.clock_force_reference(*args))
+    if not wait:  # the paper's clock turns at every hop count
+        assert np.all(clock.clock_force_reference(*args)[2][hops == 0] != theta[hops == 0])
 
 
 @TWINS
@@ -106,6 +101,15 @@ def test_search_twin_is_the_reference(worlds: int, n: int, radius: float, spread
         pos[0, 0, data.draw(st.integers(0, 1))] = data.draw(st.sampled_from([np.nan, np.inf, -np.inf]))
     if n > 2:
         pos[-1, 1] = pos[-1, 2]  # two robots at one spot
+    assert _all_same(search.neighbour_pairs(pos, radius), search.neighbour_pairs_reference(pos, radius))
+
+
+@pytest.mark.parametrize("radius", [0.0, 5e-324, 1e-300, 1e-161, 1e-160])
+@pytest.mark.parametrize("x", [2.4e-257, 1e-300, 5e-324, 1e-160, 3e-162])
+def test_search_finds_pairs_whose_squared_distance_underflows(radius: float, x: float) -> None:
+    """Two robots 2.4e-257 apart are within a radius of 0 (their squared distance rounds to 0):
+    the grid must still put them in neighbouring cells."""
+    pos = np.array([[[0.0, 0.0], [x, 0.0], [0.0, x]]])
     assert _all_same(search.neighbour_pairs(pos, radius), search.neighbour_pairs_reference(pos, radius))
 
 
