@@ -32,6 +32,19 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return built
 
 
+def test_every_package_folder_is_listed_for_the_wheel() -> None:
+    """A package folder the setuptools list misses works in the checkout (an editable install finds
+    it) and is missing from every wheel: each folder with an ``__init__.py`` must be listed."""
+    import tomllib
+
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    listed = set(config["packages"])
+    folders = {"swarmbt." + ".".join(p.parent.relative_to(ROOT / "swarmbt").parts) if p.parent != ROOT / "swarmbt"
+               else "swarmbt" for p in (ROOT / "swarmbt").rglob("__init__.py")}
+    folders |= set(config["package-dir"]) - {"swarmbt"}
+    assert folders <= listed, f"not in [tool.setuptools] packages: {sorted(folders - listed)}"
+
+
 @pytest.mark.slow
 def test_wheel_holds_only_the_swarmbt_namespace(wheel: Path) -> None:
     names = zipfile.ZipFile(wheel).namelist()
