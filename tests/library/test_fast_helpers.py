@@ -44,11 +44,12 @@ def test_spring_is_the_fold_over_senders_and_the_same_for_each_row_alone(worlds:
     every = np.arange(h.rows)
     heard = ctx.heard(every)
     fx, fy = spring(ctx, heard, heard.range > 0, 2.5, 0.25)
-    radio = ctx.radio
-    mask = radio.heard & (radio.range > 0)
+    radio = ctx.radio  # the matrices, built from the pairs without the deprecation warning
+    heard_m, range_m, rel_x, rel_y = (radio.to_dense(name) for name in ("heard", "range", "rel_x", "rel_y"))
+    mask = heard_m & (range_m > 0)
     with np.errstate(divide="ignore", invalid="ignore"):  # at zero range (a robot's own column)
-        k = np.float64(2.5) / np.float64(1.0) - np.float64(0.25) / radio.range
-        dense_x, dense_y = np.where(mask, k * radio.rel_x, 0.0), np.where(mask, k * radio.rel_y, 0.0)
+        k = np.float64(2.5) / np.float64(1.0) - np.float64(0.25) / range_m
+        dense_x, dense_y = np.where(mask, k * rel_x, 0.0), np.where(mask, k * rel_y, 0.0)
     assert np.array_equal(_bits(fx), _bits(np.array([_fold(row) for row in dense_x.tolist()])))
     assert np.array_equal(_bits(fy), _bits(np.array([_fold(row) for row in dense_y.tolist()])))
     assert mask.any()
