@@ -69,11 +69,10 @@ LargeOpt = Annotated[
     ),
 ]
 
-EXECUTOR_TARGETS = {"1x20": 15.0, "100x20": 200.0}
-WORLD_STEP_TARGET = 2.0  # whole step / pymunk floor at 100 × 20
-SCALE_RATIO_TARGET = 4.0  # whole step / pymunk floor at 1 × 1000, each tree
-SCALE_RATE_TARGET = 10.0  # steps per second at 1 × 10000, each tree
-SCALE_MEMORY_TARGET = 2048.0  # MiB at 1 × 10000
+EXECUTOR_TARGETS = {"1x20": 20.0, "100x20": 300.0}
+WORLD_STEP_TARGETS = {"1x20": 10.0, "100x20": 1.6}  # whole step / pymunk floor
+SCALE_RATIO_TARGETS = {"1x1000": 2.5, "1x10000": 2.0}  # whole step / pymunk floor, each tree
+SCALE_MEMORY_TARGET = 1024.0  # MiB at 1 × 10000
 LARGE_RATE_TARGET = 3.0  # steps per second at 1 × 100000 (--large), each tree
 LARGE_MEMORY_TARGET = 8192.0  # MiB at 1 × 100000
 OCCLUSION_TARGET = 2.0  # step with swarm.occlusion over the step without, 1 × 1000 among 100 walls
@@ -164,23 +163,17 @@ def _summary(doc: dict[str, Any]) -> Table:
     for label, target in EXECUTOR_TARGETS.items():
         key = f"executor_speedup_{label}"
         table.add_row(key, f"{doc[key]:.1f}×", f"≥ {target:.0f}×", _verdict(doc[key], target))
-    ratio = doc["world_step_ratio_100x20"]
-    table.add_row(
-        "world_step_ratio_100x20",
-        "—" if ratio is None else f"{ratio:.2f}",
-        f"≤ {WORLD_STEP_TARGET:.0f}",
-        _verdict(ratio, WORLD_STEP_TARGET, at_most=True),
-    )
-    small, big = doc["scale"]["1x1000"], doc["scale"]["1x10000"]
-    for tree in measure.SCALE_TREES:
-        t = small[tree]
-        value = t["step_ms"] / t["floor_ms"] if t["floor_ms"] > 0 else None
-        table.add_row(f"scale 1x1000 {tree}: step / floor", "—" if value is None else f"{value:.2f}",
-                      f"≤ {SCALE_RATIO_TARGET:.0f}", _verdict(value, SCALE_RATIO_TARGET, at_most=True))
-    for tree in measure.SCALE_TREES:
-        rate = big[tree]["steps_per_s"]
-        table.add_row(f"scale 1x10000 {tree}: steps/s", f"{rate:.1f}", f"≥ {SCALE_RATE_TARGET:.0f}",
-                      _verdict(rate, SCALE_RATE_TARGET))
+    for label, target in WORLD_STEP_TARGETS.items():
+        ratio = doc["world_step"][label]["ratio"]
+        table.add_row(f"world_step_ratio_{label}", "—" if ratio is None else f"{ratio:.2f}", f"≤ {target:g}",
+                      _verdict(ratio, target, at_most=True))
+    for size, target in SCALE_RATIO_TARGETS.items():
+        for tree in measure.SCALE_TREES:
+            t = doc["scale"][size][tree]
+            value = t["step_ms"] / t["floor_ms"] if t["floor_ms"] > 0 else None
+            table.add_row(f"scale {size} {tree}: step / floor", "—" if value is None else f"{value:.2f}",
+                          f"≤ {target:g}", _verdict(value, target, at_most=True))
+    big = doc["scale"]["1x10000"]
     occluded = doc["occlusion_ratio_1x1000"]
     table.add_row("occlusion_ratio_1x1000", f"{occluded:.2f}", f"≤ {OCCLUSION_TARGET:.0f}",
                   _verdict(occluded, OCCLUSION_TARGET, at_most=True))

@@ -73,8 +73,10 @@ def test_json_has_the_contract_keys_as_positive_numbers() -> None:
 @pytest.mark.slow
 def test_table_names_every_tree_and_the_targets() -> None:
     out = _run(*TINY[1:]).stdout
-    for name in ("gradient", "sweeper", "adaptive_sweeper", "random_walk", "executor_speedup_100x20", "≥ 200×",
-                 "1 × 30", "1 × 40", "scale 1x10000: peak MiB", "≤ 2048", "occlusion_ratio_1x1000"):
+    for name in ("gradient", "sweeper", "adaptive_sweeper", "random_walk", "executor_speedup_100x20", "≥ 300×",
+                 "world_step_ratio_1x20", "≤ 10", "world_step_ratio_100x20", "≤ 1.6",
+                 "scale 1x1000 sweeper: step / floor", "≤ 2.5", "scale 1x10000 gradient: step / floor",
+                 "1 × 30", "1 × 40", "scale 1x10000: peak MiB", "≤ 1024", "occlusion_ratio_1x1000"):
         assert name in out
 
 
