@@ -28,8 +28,19 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.kernels import pmath
-from swarmbt.nodes import GradientRef, IndexArray, KeySpec, Node, NodeParams, TickContext, register, verdict
+from swarmbt.kernels import line_track
+from swarmbt.nodes import (
+    GradientRef,
+    IndexArray,
+    KeySpec,
+    Node,
+    NodeParams,
+    TickContext,
+    read_rows,
+    register,
+    verdict,
+    write_rows,
+)
 
 from ._conditions import TurnsCondition
 from ._util import CLOCK_ANGLE, CLOCK_ANGLE_SPEC, TWO_PI
@@ -82,26 +93,15 @@ class TrackLine(Node):
         return {LINE_ANGLE: LINE_ANGLE_SPEC, LINE_DIRECTION: LINE_DIRECTION_SPEC}
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        compass = np.asarray(ctx.senses.compass[idx], dtype=np.float64)
         heard = ctx.heard(idx)
-        values = heard.values(self.params.signal)
-        own = ctx.bb[self.params.signal][idx]
-        behind = (values > 0) & (values < np.repeat(own, np.diff(heard.indptr)))
-        # from the centroid of the robots behind to the robot: the opposite of their summed offsets
-        sum_x, sum_y = heard.sum(np.stack([np.where(behind, heard.rel_x, 0.0), np.where(behind, heard.rel_y, 0.0)]))
-        ok = ~np.isnan(compass) & heard.any(behind)
-        last = ctx.bb[LINE_DIRECTION]
-        last[idx[~ok]] = np.nan
-        mv = np.flatnonzero(ok)
-        if len(mv):
-            rows = idx[mv]
-            direction = pmath.wrap_angle(compass[mv] + pmath.atan2(-sum_y[mv], -sum_x[mv]))
-            before = last[rows]
-            known = ~np.isnan(before)
-            turned = np.where(known, pmath.wrap_angle(direction - np.where(known, before, 0.0)), 0.0)
-            turned = np.where(np.abs(turned) <= np.float64(self.params.max_jump), turned, 0.0)
-            ctx.bb[LINE_ANGLE][rows] += turned
-            last[rows] = direction
+        signal = self.params.signal
+        last, angle = ctx.bb[LINE_DIRECTION], ctx.bb[LINE_ANGLE]
+        ok, last_next, angle_next = line_track.track_line(
+            heard.indptr, heard.values(signal), read_rows(ctx.bb[signal], idx), heard.rel_x, heard.rel_y,
+            read_rows(ctx.senses.compass, idx), read_rows(last, idx), read_rows(angle, idx), self.params.max_jump,
+        )
+        write_rows(last, idx, last_next)
+        write_rows(angle, idx, angle_next)
         return verdict(ok)
 
 

@@ -34,5 +34,10 @@ class Enabled(Node):
 
     params: Params
 
+    def fixed_status(self) -> np.int8:
+        """The status of every robot, every tick: the batched executor writes it without calling
+        :meth:`update`."""
+        return status.SUCCESS if self.params.value else status.FAILURE
+
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        return constant(status.SUCCESS if self.params.value else status.FAILURE, len(idx))
+        return constant(self.fixed_status(), len(idx))

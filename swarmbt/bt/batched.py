@@ -131,7 +131,8 @@ class BatchedRunner:
         idx = np.asarray(idx, dtype=np.intp)
         if len(idx) == self.rows > _SLICE_ROWS and np.array_equal(idx, self._everyone):
             idx = self._everyone
-        return np.asarray(self._root_tick(ctx, idx), dtype=np.int8)
+        out = np.asarray(self._root_tick(ctx, idx), dtype=np.int8)
+        return out if out.flags.writeable else out.copy()  # a constant leaf's view is read-only
 
     def halt(self, ctx: TickContext, idx: IndexArray) -> None:
         idx = np.asarray(idx, dtype=np.intp)
@@ -289,6 +290,10 @@ class BatchedRunner:
         update = node.update
         init = node.initialise if _has_hook(node, "initialise") else None
         term = node.terminate if _has_hook(node, "terminate") else None
+        fixed = _fixed_status(node)
+        if fixed is not None and init is None and term is None:
+            self._tick[k] = self._constant_tick(Sk, fixed)
+            return
         where = f"node '{node.name or type(node).__name__}' at position '{node.path}'"
 
         def check(out: object, idx: IndexArray) -> np.ndarray:
@@ -341,6 +346,18 @@ class BatchedRunner:
                 Sk[rows] = INVALID
 
             self._halt[k] = halt
+
+    def _constant_tick(self, Sk: np.ndarray, code: int) -> TickFn:
+        """The tick of a leaf whose every row gets ``code`` whatever it reads (``enabled``): its
+        status written, and a read-only view of a column of ``code`` returned, without calling it."""
+        codes = np.full(self.rows, code, dtype=np.int8)
+        codes.flags.writeable = False
+
+        def tick(ctx: TickContext, idx: IndexArray) -> np.ndarray:
+            write_rows(Sk, idx, code)
+            return codes[: len(idx)]
+
+        return tick
 
     def _compile_sequence(self, k: int, memory: bool) -> None:
         kids = self._infos[k].kids
@@ -705,6 +722,24 @@ class BatchedRunner:
                 Sk[rows] = INVALID
 
             self._halt[k] = halt
+
+
+def _fixed_status(node: Node) -> int | None:
+    """The status ``node`` returns for every row on every tick, when it says it has one.
+
+    A node class may define ``fixed_status()``, returning SUCCESS, FAILURE or RUNNING when its
+    ``update`` reads nothing, writes nothing and returns that status for every row (``enabled``,
+    whose answer is a tree parameter), or None. Only the batched executor uses it, to skip the call.
+    """
+    ask = getattr(node, "fixed_status", None)
+    code = ask() if callable(ask) else None
+    if code is None:
+        return None
+    code = int(code)
+    if code not in (SUCCESS, FAILURE, RUNNING):
+        raise NodeStatusError(f"node '{node.name or type(node).__name__}' at position '{node.path}' "
+                              f"has fixed status {code}; it must be SUCCESS, FAILURE or RUNNING")
+    return code
 
 
 def _unset_tick(ctx: TickContext, idx: IndexArray) -> np.ndarray:
