@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.kernels import pmath
+from swarmbt.kernels import pmath, wander
 from swarmbt.nodes import (
     GradientRef,
     IndexArray,
@@ -32,7 +32,6 @@ from swarmbt.nodes import (
 from ._util import SPIN_SPEC, steer_clear
 
 HALF_PI = np.float64(np.pi / 2)
-PI = np.float64(np.pi)
 
 FOLLOW_SPIN = "follow_gradient.spin"
 RANDOM_WALK_TURN = "random_walk.turn"
@@ -92,36 +91,21 @@ class RandomWalk(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
-        hw_turn = np.float64(ctx.hardware.max_turn)
         memory = ctx.bb[RANDOM_WALK_TURN]
-        turn = read_rows(memory, idx).astype(np.float64)
         u_new, u_angle = ctx.uniforms(self.stream, idx, (0, 1))
-        turn = np.where(u_new < p.turn_chance, (2.0 * u_angle - 1.0) * np.float64(p.max_angle), turn)
-
-        # Free: ask for at most max_turn (turned in one step at full speed), keep the rest for later.
-        want = np.minimum(np.maximum(turn, -hw_turn), hw_turn)  # np.clip, for bounds that are not 0
-        left = turn - want
-        blocked = np.flatnonzero(read_rows(ctx.senses.obstacle_ahead, idx))
-        if len(blocked):
-            # Blocked: turn on the spot (ask for straight behind) toward a turn of at least a
-            # quarter: the one started, else one to a random side.
-            t = turn[blocked]
-            side = np.where(t > 0, 1.0, -1.0)
-            still = np.flatnonzero(t == 0)
-            if len(still):
-                u_side = ctx.uniform(self.stream, idx[blocked[still]], 2)
-                side[still] = np.where(u_side < 0.5, 1.0, -1.0)
-            away = side * (HALF_PI + u_angle[blocked] * HALF_PI)
-            t = np.where(np.abs(t) < HALF_PI, away, t)
-            w = side * PI
-            rest = t - np.minimum(np.maximum(w, -hw_turn), hw_turn)
-            want[blocked] = w
-            left[blocked] = np.where(np.sign(rest) == np.sign(t), rest, 0.0)
-        write_rows(memory, idx, left)
-
+        blocked = read_rows(ctx.senses.obstacle_ahead, idx)
+        u_side = u_new  # read only where blocked: a robot's draw is the same whoever else draws
+        hit = np.flatnonzero(blocked)
+        if len(hit):
+            u_side = u_new.copy()
+            u_side[hit] = ctx.uniform(self.stream, idx[hit], 2)
         v = np.float64(p.speed) * np.float64(ctx.hardware.max_speed)
-        sin, cos = pmath.sincos(want)
-        ctx.set_motion(idx, v * cos, v * sin)
+        left, vx, vy = wander.random_walk(
+            read_rows(memory, idx), u_new, u_angle, blocked, u_side, p.turn_chance, p.max_angle,
+            ctx.hardware.max_turn, v,
+        )
+        write_rows(memory, idx, left)
+        ctx.set_motion(idx, vx, vy)
         return constant(status.RUNNING, len(idx))
 
 

@@ -256,6 +256,8 @@ class TickContext:
     hardware: SwarmSpec
     roles: tuple[str, ...]
     signals: Mapping[str, str] = field(default_factory=dict)  # name -> "gradient" | "flood"
+    # the last view heard(idx) made, with the very idx array it was made for (see heard)
+    _last_heard: tuple[IndexArray, Heard] | None = field(default=None, init=False, repr=False, compare=False)
 
     def uniform(self, stream: int, idx: IndexArray, draw: int = 0) -> NDArray[np.float64]:
         """Uniform [0, 1) numbers for robots ``idx``, from this node's ``stream``.
@@ -284,8 +286,18 @@ class TickContext:
     def heard(self, idx: IndexArray) -> Heard:
         """What robots ``idx`` heard this step, one entry per (receiver, sender) pair, with the
         reductions a node needs (:class:`swarmbt.neighbourhood.Heard`). The cost grows with the
-        pairs heard, never with robots squared."""
-        return self.radio.neighbourhood.of(idx)
+        pairs heard, never with robots squared.
+
+        The batched executor ticks the children of a composite with one index array while they
+        all succeed, so consecutive nodes often ask for the same rows: asked again with the very
+        same array object, this returns the view it made last (its pairs and the values it has
+        gathered shared), since what a robot heard does not change within a tick."""
+        last = self._last_heard
+        if last is not None and last[0] is idx:
+            return last[1]
+        view = self.radio.neighbourhood.of(idx)
+        self._last_heard = (idx, view)
+        return view
 
     def role_code(self, role: str) -> int:
         """The integer stored in the ``role`` key for ``role``."""
