@@ -13,7 +13,9 @@ pairs that may be kept, ``blockers`` the pairs that may block. A pair with NaN r
 kept blocked by, nor blocks, anything; a pair never blocks itself (its range is not below its own).
 
 The reference is the definition over every (j, k) pair of a receiver at once. The compiled twin
-tries a link's blockers from the nearest out, and stops at the first that blocks it or the first
+sorts a receiver's blockers once (by insertion while they are few, in one scratch array for the
+whole call: at 20 robots the allocations of a sort per receiver cost more than the test), tries a
+link's blockers from the nearest out, and stops at the first that blocks it or the first
 that is not nearer than it: the answer is an "any", so the order of the tries changes no result.
 """
 
@@ -60,31 +62,50 @@ def _hypot(x: float, y: float) -> float:
     return out
 
 
+_INSERTION_SORT = 32  # blockers a receiver sorts by insertion (no allocation); more go to argsort
+
+
+@compiled
+def _before(a: float, b: float) -> bool:
+    """Whether range ``a`` sorts before ``b``: ascending, NaN last."""
+    return a < b or (np.isnan(b) and not np.isnan(a))
+
+
 @compiled
 def _relative_neighbourhood_compiled(
     indptr: IntArray, ranges: F64, rel_x: F64, rel_y: F64, links: Flags, blockers: Flags
 ) -> Flags:
     keep = links.copy()
+    widest = 0
+    for row in range(len(indptr) - 1):
+        widest = max(widest, indptr[row + 1] - indptr[row])
+    near = np.empty(widest, dtype=np.intp)  # one receiver's blockers, nearest first; reused
     for row in range(len(indptr) - 1):
         lo, hi = indptr[row], indptr[row + 1]
         count = 0
         for p in range(lo, hi):
             if blockers[p]:
+                near[count] = p
                 count += 1
         if count == 0:
             continue
-        mine = np.empty(count, dtype=np.intp)
-        b = 0
-        for p in range(lo, hi):
-            if blockers[p]:
-                mine[b] = p
-                b += 1
-        near = mine[np.argsort(ranges[mine])]  # nearest first; NaN ranges last
+        if count <= _INSERTION_SORT:
+            for b in range(1, count):
+                p = near[b]
+                i = b
+                while i > 0 and _before(ranges[p], ranges[near[i - 1]]):
+                    near[i] = near[i - 1]
+                    i -= 1
+                near[i] = p
+        else:
+            mine = near[:count].copy()
+            near[:count] = mine[np.argsort(ranges[mine])]  # NaN ranges last
         for j in range(lo, hi):
             if not links[j]:
                 continue
             rj = ranges[j]
-            for k in near:
+            for b in range(count):
+                k = near[b]
                 if not ranges[k] < rj:  # neither this blocker nor any after it is nearer
                     break
                 if _hypot(rel_x[j] - rel_x[k], rel_y[j] - rel_y[k]) < rj:
