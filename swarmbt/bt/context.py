@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 
 from swarmbt import rng
 from swarmbt.errors import RegistryError, SwarmBTError
+from swarmbt.kernels import draws as draws_kernel
 from swarmbt.neighbourhood import Heard, Neighbourhood
 
 if TYPE_CHECKING:
@@ -262,20 +263,15 @@ class TickContext:
     def uniform(self, stream: int, idx: IndexArray, draw: int = 0) -> NDArray[np.float64]:
         """Uniform [0, 1) numbers for robots ``idx``, from this node's ``stream``.
 
-        The same numbers as ``rng.uniform(seed of each robot's world, step, stream, robot, draw)``;
-        when more robots than worlds draw, the part of the hash shared by a world is computed
-        once per world.
+        The same numbers as ``rng.uniform(seed of each robot's world, step, stream, robot, draw)``,
+        computed by one compiled kernel (:mod:`swarmbt.kernels.draws`) from the step's keys.
         """
         return self.uniforms(stream, idx, (draw,))[0]
 
     def uniforms(self, stream: int, idx: IndexArray, draws: Sequence[int]) -> list[NDArray[np.float64]]:
-        """``[uniform(stream, idx, d) for d in draws]``, sharing the work the draws have in common."""
-        worlds = self.world_of[idx]
-        if len(idx) > len(self.seeds):
-            prefix = rng.stream_prefix_u64(self.step_keys, stream)[worlds]
-        else:
-            prefix = rng.stream_prefix_u64(self.step_keys[worlds], stream)
-        return [rng.to_unit(bits) for bits in rng.finish_draws_u64(prefix, self.local[idx], draws)]
+        """``[uniform(stream, idx, d) for d in draws]``, sharing the work the draws have in common
+        (one call of :func:`swarmbt.kernels.draws.uniforms`: the hash of :mod:`swarmbt.rng`)."""
+        return list(draws_kernel.uniforms(self.step_keys, self.world_of[idx], self.local[idx], stream, draws))
 
     @cached_property
     def step_keys(self) -> NDArray[np.uint64]:

@@ -27,6 +27,7 @@ F64 = NDArray[np.float64]
 
 HALF_PI = np.float64(np.pi / 2)
 PI = np.float64(np.pi)
+_HALF_PI, _PI = float(HALF_PI), float(PI)  # the same numbers, as the compiled loop's floats
 
 
 def random_walk_reference(
@@ -102,9 +103,9 @@ def _random_walk_loop(
             side = 1.0 if t > 0 else -1.0
             if t == 0:
                 side = 1.0 if u_side[r] < 0.5 else -1.0
-            if abs(t) < HALF_PI:
-                t = side * (HALF_PI + u_angle[r] * HALF_PI)
-            want = side * PI
+            if abs(t) < _HALF_PI:
+                t = side * (_HALF_PI + u_angle[r] * _HALF_PI)
+            want = side * _PI
             rest = t - _clip(want, max_turn)
             s_rest = _sign(rest)
             left[r] = rest if s_rest == _sign(t) else 0.0
