@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from swarmbt.kernels import heard_rows
 from swarmbt.nodes import (
     IndexArray,
     Node,
@@ -82,7 +83,8 @@ class HearsRole(Node):
 
     def count(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         """How many neighbours with the role each robot of ``idx`` heard this step."""
-        return ctx.heard(idx).count_role(ctx.role_code(self.params.role))
+        indptr, roles = ctx.heard_values("role")
+        return heard_rows.count_heard(indptr, roles, idx, ctx.role_code(self.params.role))
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
+from swarmbt.kernels import heard_rows
 from swarmbt.nodes import (
     FloodRef,
     GradientRef,
@@ -102,12 +103,9 @@ class HearsSignal(Node):
     params: Params
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        heard = ctx.heard(idx)
-        values = heard.values(self.params.signal)
-        hit = values != 0
-        if self.params.at_most is not None:
-            hit &= values <= self.params.at_most
-        return verdict(heard.any(hit))
+        indptr, values = ctx.heard_values(self.params.signal)
+        at_most = -1 if self.params.at_most is None else self.params.at_most  # -1: no bound
+        return verdict(heard_rows.any_heard(indptr, values, idx, at_most))
 
 
 class _FloodAction(Node):

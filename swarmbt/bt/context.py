@@ -295,6 +295,15 @@ class TickContext:
         self._last_heard = (idx, view)
         return view
 
+    def heard_values(self, key: str) -> tuple[IndexArray, np.ndarray]:
+        """``(indptr, values)`` over the whole batch's pairs: ``indptr[r]:indptr[r + 1]`` are the
+        pairs row ``r`` heard (senders ascending), ``values`` what each pair's sender broadcast for
+        ``key``. The arrays a kernel reads in place to test many robots' pairs in one call
+        (:mod:`swarmbt.kernels.heard_rows`); ``heard(idx).values(key)`` is the same values, the
+        rows' pairs picked out. Read them, never write into them."""
+        hood = self.radio.neighbourhood
+        return hood.links.indptr, hood.sent(key)
+
     def role_code(self, role: str) -> int:
         """The integer stored in the ``role`` key for ``role``."""
         return self.roles.index(role)
