@@ -93,11 +93,11 @@ class TrackLine(Node):
         return {LINE_ANGLE: LINE_ANGLE_SPEC, LINE_DIRECTION: LINE_DIRECTION_SPEC}
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
-        heard = ctx.heard(idx)
         signal = self.params.signal
+        indptr, values = ctx.heard_values(signal)
         last, angle = ctx.bb[LINE_DIRECTION], ctx.bb[LINE_ANGLE]
         ok, last_next, angle_next = line_track.track_line(
-            heard.indptr, heard.values(signal), read_rows(ctx.bb[signal], idx), heard.rel_x, heard.rel_y,
+            indptr, values, ctx.heard_field("rel_x"), ctx.heard_field("rel_y"), idx, read_rows(ctx.bb[signal], idx),
             read_rows(ctx.senses.compass, idx), read_rows(last, idx), read_rows(angle, idx), self.params.max_jump,
         )
         write_rows(last, idx, last_next)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.kernels import pmath, wander
+from swarmbt.kernels import heard_rows, pmath, wander
 from swarmbt.nodes import (
     GradientRef,
     IndexArray,
@@ -260,8 +260,8 @@ def _holds_at_nest(ctx: TickContext, idx: IndexArray, p: MoveAlongForce.Params, 
         return hold
     h = np.flatnonzero(hold)  # only robots that would hold count the crowd at the nest
     if len(h):
-        heard = ctx.heard(idx[h])
-        crowd = heard.count(heard.values(p.nest_signal) == 1)
+        indptr, values = ctx.heard_values(p.nest_signal)
+        crowd = heard_rows.count_heard(indptr, values, idx[h], 1)
         hold[h] = crowd <= p.nest_crowd
         if p.nest_leave_chance < 1.0 and p.leave_by_coin:
             # a robot's coin depends on (world, step, stream, robot) only, so drawing it for the

@@ -304,6 +304,12 @@ class TickContext:
         hood = self.radio.neighbourhood
         return hood.links.indptr, hood.sent(key)
 
+    def heard_field(self, name: str) -> np.ndarray:
+        """A per-pair field -- ``rel_x``, ``rel_y`` or ``bearing`` -- of every pair of the batch,
+        aligned with :meth:`heard_values`: for a kernel that reads many robots' pairs in place
+        (computed once a step, shared with every view). Read it, never write into it."""
+        return self.radio.neighbourhood.field(name)
+
     def role_code(self, role: str) -> int:
         """The integer stored in the ``role`` key for ``role``."""
         return self.roles.index(role)

@@ -9,10 +9,11 @@ the last reading, kept where no larger than ``max_jump`` (0 where larger, or whe
 last reading), is added to its line angle, and the direction becomes its last reading. Every other
 robot's last reading is forgotten (NaN).
 
-The inputs are the view's own arrays: ``indptr`` over the pairs, the gradient value each pair's
-sender broadcast (``values``), the pairs' offsets, and per robot its own value and compass; the
-robots' last readings and line angles come in as per-robot arrays and the kernel returns them
-updated, with whether each robot was measured. The node reads and writes the blackboard.
+The pair inputs are the whole batch's, read in place: ``indptr`` over every row, the gradient
+value each pair's sender broadcast (``values``) and the pairs' offsets; then the rows measured
+and, per row of them, its own value, compass, last reading and line angle. The kernel returns the
+last readings and line angles updated, with whether each robot was measured; the node reads and
+writes the blackboard.
 """
 
 from __future__ import annotations
@@ -33,17 +34,23 @@ F64 = NDArray[np.float64]
 def track_line_reference(
     indptr: ArrayLike,
     values: ArrayLike,
-    own: ArrayLike,
     rel_x: ArrayLike,
     rel_y: ArrayLike,
+    rows: ArrayLike,
+    own: ArrayLike,
     compass: ArrayLike,
     last: ArrayLike,
     angle: ArrayLike,
     max_jump: float,
 ) -> tuple[NDArray[np.bool_], F64, F64]:
-    """``(measured, last_next, angle_next)`` per robot (module docstring), in NumPy."""
-    indptr = np.asarray(indptr, dtype=np.intp)
-    values = np.asarray(values)
+    """``(measured, last_next, angle_next)`` per robot of ``rows`` (module docstring), in NumPy."""
+    batch = np.asarray(indptr, dtype=np.intp)
+    rows = np.asarray(rows, dtype=np.intp)
+    starts, counts = batch[rows], batch[rows + 1] - batch[rows]
+    indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.intp)  # the rows' own pairs
+    pairs = np.arange(indptr[-1]) + np.repeat(starts - indptr[:-1], counts)
+    values = np.asarray(values)[pairs]
+    rel_x, rel_y = np.asarray(rel_x)[pairs], np.asarray(rel_y)[pairs]
     compass = np.asarray(compass, dtype=np.float64)
     behind = (values > 0) & (values < np.repeat(np.asarray(own), np.diff(indptr)))
     rx, ry = np.asarray(rel_x, dtype=np.float64), np.asarray(rel_y, dtype=np.float64)
@@ -66,10 +73,10 @@ def track_line_reference(
 
 @compiled
 def _track_line_loop(
-    indptr: NDArray[np.intp], values: NDArray[np.int64], own: NDArray[np.int64], rel_x: F64, rel_y: F64,
-    compass: F64, last: F64, angle: F64, max_jump: float,
+    indptr: NDArray[np.intp], values: np.ndarray, rel_x: F64, rel_y: F64, rows: NDArray[np.intp],
+    own: NDArray[np.int64], compass: F64, last: F64, angle: F64, max_jump: float,
 ) -> tuple[NDArray[np.bool_], F64, F64]:
-    m = len(indptr) - 1
+    m = len(rows)
     ok = np.zeros(m, dtype=np.bool_)
     last_next = last.copy()
     angle_next = angle.copy()
@@ -77,7 +84,7 @@ def _track_line_loop(
         sx = 0.0
         sy = 0.0
         seen = False
-        for p in range(indptr[r], indptr[r + 1]):
+        for p in range(indptr[rows[r]], indptr[rows[r] + 1]):
             # the reference adds +0.0 for a pair not behind, which changes no sum (a fold from +0.0
             # never reaches -0.0): skipping it gives the same bits
             if values[p] > 0 and values[p] < own[r]:
@@ -103,9 +110,10 @@ def _track_line_loop(
 def _track_line_compiled(
     indptr: ArrayLike,
     values: ArrayLike,
-    own: ArrayLike,
     rel_x: ArrayLike,
     rel_y: ArrayLike,
+    rows: ArrayLike,
+    own: ArrayLike,
     compass: ArrayLike,
     last: ArrayLike,
     angle: ArrayLike,
@@ -114,17 +122,15 @@ def _track_line_compiled(
     def f64(a: ArrayLike) -> F64:
         return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
 
-    def i64(a: ArrayLike) -> NDArray[np.int64]:
-        return np.ascontiguousarray(a, dtype=np.int64).reshape(-1)  # hop counts: integers, exact
-
     return _track_line_loop(
-        np.ascontiguousarray(indptr, dtype=np.intp), i64(values), i64(own), f64(rel_x), f64(rel_y),
+        np.ascontiguousarray(indptr, dtype=np.intp), np.ascontiguousarray(values), f64(rel_x), f64(rel_y),
+        np.ascontiguousarray(rows, dtype=np.intp), np.ascontiguousarray(own, dtype=np.int64).reshape(-1),
         f64(compass), f64(last), f64(angle), float(max_jump),
     )
 
 
 track_line = choose(track_line_reference, _track_line_compiled)
-"""``track_line(indptr, values, own, rel_x, rel_y, compass, last, angle, max_jump) ->
+"""``track_line(indptr, values, rel_x, rel_y, rows, own, compass, last, angle, max_jump) ->
 (measured, last_next, angle_next)``."""
 
 __all__ = ["track_line", "track_line_reference"]

@@ -1,6 +1,7 @@
-"""The line-tracking kernel: its compiled twin gives its reference's bits on random inputs (empty
-views, robots without a compass, readings forgotten or jumping included), and its reference is
-what ``track_line`` computed in NumPy before it had a kernel (a recorded case)."""
+"""The line-tracking kernel: its compiled twin gives its reference's bits on random inputs (rows
+asked in any order or none, robots hearing nobody or without a compass, readings forgotten or
+jumping), and its reference is what ``track_line`` computed in NumPy before it had a kernel (a
+recorded case)."""
 
 from __future__ import annotations
 
@@ -21,17 +22,19 @@ def _bits(a: np.ndarray) -> bytes:
 
 @st.composite
 def views(draw: st.DrawFn) -> tuple[np.ndarray, ...]:
-    counts = draw(st.lists(st.integers(0, 5), max_size=8))
-    m, pairs = len(counts), sum(counts)
+    counts = draw(st.lists(st.integers(0, 5), min_size=1, max_size=8))
+    pairs = sum(counts)
     indptr = np.concatenate([[0], np.cumsum(counts)]).astype(np.intp)
     values = draw(hnp.arrays(np.int32, pairs, elements=st.integers(-1, 6)))
-    own = draw(hnp.arrays(np.int32, m, elements=st.integers(0, 6)))
     rel_x = draw(hnp.arrays(np.float64, pairs, elements=OFFSETS))
     rel_y = draw(hnp.arrays(np.float64, pairs, elements=OFFSETS))
+    rows = np.array(draw(st.lists(st.integers(0, len(counts) - 1), max_size=8)), dtype=np.intp)
+    m = len(rows)
+    own = draw(hnp.arrays(np.int32, m, elements=st.integers(0, 6)))
     compass = draw(hnp.arrays(np.float64, m, elements=ANGLES | st.just(np.nan)))
     last = draw(hnp.arrays(np.float64, m, elements=st.floats(-np.pi, np.pi) | st.just(np.nan)))
     angle = draw(hnp.arrays(np.float64, m, elements=ANGLES))
-    return indptr, values, own, rel_x, rel_y, compass, last, angle
+    return indptr, values, rel_x, rel_y, rows, own, compass, last, angle
 
 
 @settings(max_examples=80, deadline=None)
@@ -54,7 +57,9 @@ def test_a_recorded_case() -> None:
     compass = np.array([0.25, np.nan, 0.0, 0.0])
     last = np.array([0.5, 1.0, 2.0, 0.0])
     angle = np.array([1.0, 1.0, 1.0, 1.0])
-    ok, last_next, angle_next = line_track.track_line(indptr, values, own, rel_x, rel_y, compass, last, angle, 0.5)
+    rows = np.arange(4)
+    ok, last_next, angle_next = line_track.track_line(indptr, values, rel_x, rel_y, rows, own, compass, last, angle,
+                                                      0.5)
     assert ok.tolist() == [True, False, False, True]
     direction = 0.25 + np.arctan2(0.0, 1.5)  # from the centroid behind, (-0.75, 0), to the robot
     assert last_next[0] == direction and angle_next[0] == 1.0 + (direction - 0.5)
