@@ -1,5 +1,6 @@
-"""A leaf with a fixed status (``enabled``) is not called by the batched executor, which writes its
-status instead: the statuses and the tree's result are those of the py_trees executor, which calls it."""
+"""A leaf with a fixed status (``enabled``), and a subtree such leaves decide, are not ticked by the
+batched executor, which writes their statuses instead: the statuses, the tree's result and the leaves
+that run are those of the py_trees executor, which ticks them."""
 
 from __future__ import annotations
 
@@ -69,3 +70,27 @@ def test_a_fixed_leaf_as_the_root_returns_a_writable_array() -> None:
 def test_a_fixed_status_that_is_no_status_is_refused() -> None:
     with pytest.raises(NodeStatusError, match="fixed status 0"):
         _runner("batched", "{fixed: 0}")
+
+
+FOLDED = [
+    "{sequence: [{fixed: 1}, {inverter: {fixed: 1}}, {scripted: S}]}",
+    "{selector: [{fixed: 2}, {failure_is_success: {fixed: 2}}, {scripted: R}]}",
+    "{sequence: [{selector: [{inverter: {fixed: 1}}, {fixed: 1}]},"
+    " {sequence: {memory: true, children: [{fixed: 1}]}}]}",
+    "{selector: [{fixed: 2}, {scripted: FS}, {fixed: 1}]}",
+    "{sequence: [{running_is_failure: {fixed: 3}}, {scripted: S}]}",
+]
+
+
+@pytest.mark.parametrize("tree", FOLDED)
+def test_folded_subtrees_match_py_trees(tree: str) -> None:
+    # decided subtrees are written without being ticked; the leaves they cut off never run
+    seen = []
+    for kind in EXECUTORS:
+        runner = _runner(kind, tree)
+        ticks = [runner.tick(blank_context(t, n=3), rows).tolist()  # type: ignore[attr-defined]
+                 for t, rows in enumerate([np.arange(3), np.array([1]), np.array([0, 2])])]
+        leaves = runner.leaf_nodes()  # type: ignore[attr-defined]
+        updates = {pos: len(leaf.updates) for pos, leaf in leaves.items() if hasattr(leaf, "updates")}
+        seen.append((ticks, [s.tolist() for s in runner.node_statuses()], updates))  # type: ignore[attr-defined]
+    assert seen[0] == seen[1]

@@ -24,7 +24,10 @@ no rows is never entered, masks are boolean arrays over the rows being ticked (n
 or ``np.isin``), and ``stop(INVALID)`` of a subtree whose leaves have no ``terminate`` hook is one
 slice assignment -- in pre-order a subtree is a contiguous block of node numbers, and py_trees
 leaves every descendant of an interrupted node INVALID. Leaves without ``initialise`` or
-``terminate`` hooks skip the masks that decide who gets them.
+``terminate`` hooks skip the masks that decide who gets them. A node whose status is fixed when the
+tree is built -- a leaf that says so (``fixed_status()``: ``enabled``, a switch), a status-mapping
+decorator over one, a sequence or selector such children decide -- is not ticked: its statuses are
+written (:meth:`BatchedRunner._fold`).
 
 Why two executors: the batched one is what makes 100 worlds cost little more than one; the
 py_trees one (:mod:`swarmbt.bt.pytrees_exec`) runs the same nodes through py_trees itself and is
@@ -118,6 +121,8 @@ class BatchedRunner:
         self.status = np.zeros((len(infos), rows), dtype=np.int8)
         self._tick: list[TickFn] = [_unset_tick] * len(infos)
         self._halt: list[RowsFn] = [_unset_rows] * len(infos)
+        self._fixed: list[int | None] = [None] * len(infos)  # the status of a node _fold decided
+        self._fixed_writes: list[list[tuple[int, int]]] = [[] for _ in infos]
         for k in range(len(infos) - 1, -1, -1):  # children before parents
             self._compile(k)
         self._root_tick = self._tick[0]
@@ -284,16 +289,53 @@ class BatchedRunner:
                 self._compile_parallel(k, spec)
         else:
             self._compile_decorator(k, spec)
+        writes = self._fold(k)
+        if writes is not None:
+            self._fixed[k] = writes[0][1]
+            self._fixed_writes[k] = writes
+            self._tick[k] = self._constant_tick(writes)
+
+    def _fold(self, k: int) -> list[tuple[int, int]] | None:
+        """When node ``k`` returns one status for every row on every tick whatever the robots read
+        -- a fixed-status leaf (``enabled``), a status-mapping decorator over one that succeeds or
+        fails, a sequence or selector decided by such children before any other -- the statuses
+        one tick writes, ``(node, status)``, ``k``'s first; else None.
+
+        The children after the one that decides are never ticked, so they stay INVALID, as they
+        would in py_trees; nothing here runs, so nothing needs initialising or terminating.
+        """
+        info = self._infos[k]
+        spec = info.spec
+        if isinstance(spec, LeafSpec):
+            node = self._leaves[info.pos]
+            code = _fixed_status(node)
+            if code is None or _has_hook(node, "initialise") or _has_hook(node, "terminate"):
+                return None
+            return [(k, code)]
+        if isinstance(spec, DecoratorSpec):
+            child = info.kids[-1]
+            code = self._fixed[child]
+            if spec.kind not in _LUT or code not in (SUCCESS, FAILURE):
+                return None
+            return [(k, _LUT[spec.kind][code]), *self._fixed_writes[child]]
+        if not isinstance(spec, CompositeSpec) or spec.kind not in ("sequence", "selector") or not info.kids:
+            return None
+        go_on = SUCCESS if spec.kind == "sequence" else FAILURE
+        below: list[tuple[int, int]] = []
+        for c in info.kids:
+            code = self._fixed[c]
+            if code not in (SUCCESS, FAILURE):  # not fixed, or RUNNING: the composite would remember it
+                return None
+            below += self._fixed_writes[c]
+            if code != go_on:
+                return [(k, code), *below]
+        return [(k, go_on), *below]
 
     def _compile_leaf(self, k: int, node: Node) -> None:
         Sk = self.status[k]
         update = node.update
         init = node.initialise if _has_hook(node, "initialise") else None
         term = node.terminate if _has_hook(node, "terminate") else None
-        fixed = _fixed_status(node)
-        if fixed is not None and init is None and term is None:
-            self._tick[k] = self._constant_tick(Sk, fixed)
-            return
         where = f"node '{node.name or type(node).__name__}' at position '{node.path}'"
 
         def check(out: object, idx: IndexArray) -> np.ndarray:
@@ -347,14 +389,25 @@ class BatchedRunner:
 
             self._halt[k] = halt
 
-    def _constant_tick(self, Sk: np.ndarray, code: int) -> TickFn:
-        """The tick of a leaf whose every row gets ``code`` whatever it reads (``enabled``): its
-        status written, and a read-only view of a column of ``code`` returned, without calling it."""
-        codes = np.full(self.rows, code, dtype=np.int8)
+    def _constant_tick(self, writes: list[tuple[int, int]]) -> TickFn:
+        """The tick of a node :meth:`_fold` decided: the statuses written, and a read-only view
+        of a column of the node's status returned, without calling anything."""
+        codes = np.full(self.rows, writes[0][1], dtype=np.int8)
         codes.flags.writeable = False
+        S = self.status
+        rows_codes = [(S[x], code) for x, code in writes]
+        if len(rows_codes) == 1:
+            Sk, code = rows_codes[0]
+
+            def tick_one(ctx: TickContext, idx: IndexArray) -> np.ndarray:
+                write_rows(Sk, idx, code)
+                return codes[: len(idx)]
+
+            return tick_one
 
         def tick(ctx: TickContext, idx: IndexArray) -> np.ndarray:
-            write_rows(Sk, idx, code)
+            for Sx, c in rows_codes:
+                write_rows(Sx, idx, c)
             return codes[: len(idx)]
 
         return tick

@@ -257,8 +257,6 @@ class TickContext:
     hardware: SwarmSpec
     roles: tuple[str, ...]
     signals: Mapping[str, str] = field(default_factory=dict)  # name -> "gradient" | "flood"
-    # the last view heard(idx) made, with the very idx array it was made for (see heard)
-    _last_heard: tuple[IndexArray, Heard] | None = field(default=None, init=False, repr=False, compare=False)
 
     def uniform(self, stream: int, idx: IndexArray, draw: int = 0) -> NDArray[np.float64]:
         """Uniform [0, 1) numbers for robots ``idx``, from this node's ``stream``.
@@ -288,12 +286,19 @@ class TickContext:
         all succeed, so consecutive nodes often ask for the same rows: asked again with the very
         same array object, this returns the view it made last (its pairs and the values it has
         gathered shared), since what a robot heard does not change within a tick."""
-        last = self._last_heard
+        slot = self._last_heard
+        last = slot[0]
         if last is not None and last[0] is idx:
             return last[1]
         view = self.radio.neighbourhood.of(idx)
-        self._last_heard = (idx, view)
+        slot[0] = (idx, view)
         return view
+
+    @cached_property
+    def _last_heard(self) -> list[tuple[IndexArray, Heard] | None]:
+        """One slot: the last view :meth:`heard` made, with the very ``idx`` array it was made for
+        (kept so that the array cannot be freed and its id reused while the view is)."""
+        return [None]
 
     def heard_values(self, key: str) -> tuple[IndexArray, np.ndarray]:
         """``(indptr, values)`` over the whole batch's pairs: ``indptr[r]:indptr[r + 1]`` are the
