@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from swarmbt.kernels import heard_rows, pmath, wander
+from swarmbt.kernels import along_force, heard_rows, pmath, wander
 from swarmbt.nodes import (
     GradientRef,
     IndexArray,
@@ -220,25 +220,24 @@ class MoveAlongForce(Node):
 
     def update(self, ctx: TickContext, idx: IndexArray) -> np.ndarray:
         p = self.params
-        fx = read_rows(ctx.bb["force_x"], idx).astype(np.float64)
-        fy = read_rows(ctx.bb["force_y"], idx).astype(np.float64)
-        gain = np.float64(p.gain)
-        # with no deadband no force is weaker than it (a length is never below 0)
-        still = np.sqrt(fx * fx + fy * fy) < np.float64(p.deadband) if p.deadband > 0 else None
-        if p.hold_at_nest:
-            hold = _holds_at_nest(ctx, idx, p, self.stream)
-            still = hold if still is None else still | hold
-        if still is None:
-            ctx.set_motion(idx, gain * fx, gain * fy)
-        else:
-            ctx.set_motion(idx, np.where(still, 0.0, gain * fx), np.where(still, 0.0, gain * fy))
+        crowd, coin, use_coin = _nest_crowd(ctx, idx, p, self.stream)
+        vx, vy = along_force.along_force(
+            read_rows(ctx.bb["force_x"], idx), read_rows(ctx.bb["force_y"], idx), read_rows(ctx.senses.at_nest, idx),
+            read_rows(ctx.bb["puller"], idx), crowd, coin, p.gain, p.deadband, p.hold_at_nest, p.nest_crowd,
+            p.nest_leave_chance, use_coin,
+        )
+        ctx.set_motion(idx, vx, vy)
         return constant(status.RUNNING, len(idx))
 
 
-def _holds_at_nest(ctx: TickContext, idx: IndexArray, p: MoveAlongForce.Params, stream: int) -> np.ndarray:
-    """Per robot of ``idx``, whether ``move_along_force`` holds it at the nest.
+def _nest_crowd(
+    ctx: TickContext, idx: IndexArray, p: MoveAlongForce.Params, stream: int
+) -> tuple[np.ndarray, np.ndarray, bool]:
+    """What ``move_along_force``'s rule for holding at the nest reads, per robot of ``idx``:
+    the crowd at the nest it hears (−1: not counted) and its coin, and whether coins count.
 
-    A robot touching the nest holds unless it is a puller. With ``nest_signal`` (the nest gradient)
+    The rule (:mod:`swarmbt.kernels.along_force`): a robot touching the nest holds unless it is a
+    puller. With ``nest_signal`` (the nest gradient)
     it holds only while it hears at most ``nest_crowd`` other robots at the nest (those broadcasting
     1 for that gradient): a crowd at the nest, as at the start of a run, spreads out under the
     forces like everyone else until only the anchors remain, instead of freezing and walling the
@@ -254,19 +253,13 @@ def _holds_at_nest(ctx: TickContext, idx: IndexArray, p: MoveAlongForce.Params, 
     each, and they hold. A larger crowd (the start cluster) spreads as before, every robot moving:
     holding anyone there pins the line while it unravels.
     """
-    touching_nest = np.asarray(read_rows(ctx.senses.at_nest, idx), dtype=bool)
-    hold = touching_nest & ~read_rows(ctx.bb["puller"], idx).astype(bool)
-    if p.nest_signal is None:
-        return hold
-    h = np.flatnonzero(hold)  # only robots that would hold count the crowd at the nest
-    if len(h):
-        indptr, values = ctx.heard_values(p.nest_signal)
-        crowd = heard_rows.count_heard(indptr, values, idx[h], 1)
-        hold[h] = crowd <= p.nest_crowd
-        if p.nest_leave_chance < 1.0 and p.leave_by_coin:
-            # a robot's coin depends on (world, step, stream, robot) only, so drawing it for the
-            # small groups alone gives every robot the same coin
-            small = h[crowd == p.nest_crowd + 1]
-            if len(small):
-                hold[small] = ctx.uniform(stream, idx[small]) >= np.float64(p.nest_leave_chance)
-    return hold
+    if not p.hold_at_nest or p.nest_signal is None:
+        none = np.full(len(idx), -1, dtype=np.int64)
+        return none, np.zeros(len(idx)), False
+    indptr, values = ctx.heard_values(p.nest_signal)
+    crowd = heard_rows.count_heard(indptr, values, idx, 1)
+    use_coin = p.nest_leave_chance < 1.0 and p.leave_by_coin
+    # a robot's coin depends on (world, step, stream, robot) only: drawn for every robot, it is the
+    # coin it would get drawn alone
+    coin = ctx.uniform(stream, idx) if use_coin else np.zeros(len(idx))
+    return crowd, coin, use_coin
