@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 
 from swarmbt import rng
 from swarmbt.errors import RegistryError, SwarmBTError
+from swarmbt.kernels import draws as draws_kernel
 from swarmbt.neighbourhood import Heard, Neighbourhood
 
 if TYPE_CHECKING:
@@ -260,20 +261,15 @@ class TickContext:
     def uniform(self, stream: int, idx: IndexArray, draw: int = 0) -> NDArray[np.float64]:
         """Uniform [0, 1) numbers for robots ``idx``, from this node's ``stream``.
 
-        The same numbers as ``rng.uniform(seed of each robot's world, step, stream, robot, draw)``;
-        when more robots than worlds draw, the part of the hash shared by a world is computed
-        once per world.
+        The same numbers as ``rng.uniform(seed of each robot's world, step, stream, robot, draw)``,
+        computed by one compiled kernel (:mod:`swarmbt.kernels.draws`) from the step's keys.
         """
         return self.uniforms(stream, idx, (draw,))[0]
 
     def uniforms(self, stream: int, idx: IndexArray, draws: Sequence[int]) -> list[NDArray[np.float64]]:
-        """``[uniform(stream, idx, d) for d in draws]``, sharing the work the draws have in common."""
-        worlds = self.world_of[idx]
-        if len(idx) > len(self.seeds):
-            prefix = rng.stream_prefix_u64(self.step_keys, stream)[worlds]
-        else:
-            prefix = rng.stream_prefix_u64(self.step_keys[worlds], stream)
-        return [rng.to_unit(bits) for bits in rng.finish_draws_u64(prefix, self.local[idx], draws)]
+        """``[uniform(stream, idx, d) for d in draws]``, sharing the work the draws have in common
+        (one call of :func:`swarmbt.kernels.draws.uniforms`: the hash of :mod:`swarmbt.rng`)."""
+        return list(draws_kernel.uniforms(self.step_keys, self.world_of[idx], self.local[idx], stream, draws))
 
     @cached_property
     def step_keys(self) -> NDArray[np.uint64]:
@@ -284,8 +280,40 @@ class TickContext:
     def heard(self, idx: IndexArray) -> Heard:
         """What robots ``idx`` heard this step, one entry per (receiver, sender) pair, with the
         reductions a node needs (:class:`swarmbt.neighbourhood.Heard`). The cost grows with the
-        pairs heard, never with robots squared."""
-        return self.radio.neighbourhood.of(idx)
+        pairs heard, never with robots squared.
+
+        The batched executor ticks the children of a composite with one index array while they
+        all succeed, so consecutive nodes often ask for the same rows: asked again with the very
+        same array object, this returns the view it made last (its pairs and the values it has
+        gathered shared), since what a robot heard does not change within a tick."""
+        slot = self._last_heard
+        last = slot[0]
+        if last is not None and last[0] is idx:
+            return last[1]
+        view = self.radio.neighbourhood.of(idx)
+        slot[0] = (idx, view)
+        return view
+
+    @cached_property
+    def _last_heard(self) -> list[tuple[IndexArray, Heard] | None]:
+        """One slot: the last view :meth:`heard` made, with the very ``idx`` array it was made for
+        (kept so that the array cannot be freed and its id reused while the view is)."""
+        return [None]
+
+    def heard_values(self, key: str) -> tuple[IndexArray, np.ndarray]:
+        """``(indptr, values)`` over the whole batch's pairs: ``indptr[r]:indptr[r + 1]`` are the
+        pairs row ``r`` heard (senders ascending), ``values`` what each pair's sender broadcast for
+        ``key``. The arrays a kernel reads in place to test many robots' pairs in one call
+        (:mod:`swarmbt.kernels.heard_rows`); ``heard(idx).values(key)`` is the same values, the
+        rows' pairs picked out. Read them, never write into them."""
+        hood = self.radio.neighbourhood
+        return hood.links.indptr, hood.sent(key)
+
+    def heard_field(self, name: str) -> np.ndarray:
+        """A per-pair field -- ``rel_x``, ``rel_y`` or ``bearing`` -- of every pair of the batch,
+        aligned with :meth:`heard_values`: for a kernel that reads many robots' pairs in place
+        (computed once a step, shared with every view). Read it, never write into it."""
+        return self.radio.neighbourhood.field(name)
 
     def role_code(self, role: str) -> int:
         """The integer stored in the ``role`` key for ``role``."""
