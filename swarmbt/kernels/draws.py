@@ -5,9 +5,9 @@
 small arrays (the splitmix64 finaliser is five operations, applied four times), tens of
 microseconds at any size; the compiled twin does the same integer arithmetic robot by robot.
 
-The hash is :mod:`swarmbt.rng`'s, operation for operation (this layer cannot import that module,
-so the constants are repeated here; ``tests/kernels/test_draws_kernel.py`` holds both kernels to
-``rng.uniform`` bit for bit). The input is each world's *step key*, ``rng.step_prefix_u64(seed,
+The hash is :mod:`swarmbt.rng`'s, operation for operation: the reference calls that module's own
+functions, the twin uses its constants, and ``tests/kernels/test_draws_kernel.py`` holds both to
+``rng.uniform`` bit for bit. The input is each world's *step key*, ``rng.step_prefix_u64(seed,
 step)``, which a tick context computes once a step; then per robot its world, its index within
 the world, and the stream and draws.
 """
@@ -19,25 +19,14 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt import rng
 from swarmbt.kernels._compile import choose, compiled
+from swarmbt.rng import _M1, _M2, _S11, _S27, _S30, _S31, _TO_UNIT  # the hash this kernel compiles
 
 U64 = NDArray[np.uint64]
 F64 = NDArray[np.float64]
 
-_M1 = np.uint64(0xBF58476D1CE4E5B9)
-_M2 = np.uint64(0x94D049BB133111EB)
-_S30, _S27, _S31, _S11 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11)
 _ONE = np.uint64(1)
-_TO_UNIT = 1.0 / float(1 << 53)
-
-
-def _mix_reference(x: U64) -> U64:
-    x ^= x >> _S30
-    x *= _M1
-    x ^= x >> _S27
-    x *= _M2
-    x ^= x >> _S31
-    return x
 
 
 def _stream_key(stream: int) -> np.uint64:
@@ -49,13 +38,11 @@ def uniforms_reference(
     step_keys: U64, world: NDArray[np.intp], robot: NDArray[np.intp], stream: int, draws: Sequence[int]
 ) -> F64:
     """(len(draws), m) uniform floats in [0, 1): row ``d`` for draw ``draws[d]`` of each robot."""
-    with np.errstate(over="ignore"):
-        prefix = _mix_reference(np.asarray(step_keys, dtype=np.uint64)[world] ^ _stream_key(stream))
-        h = _mix_reference(prefix ^ ((np.asarray(robot, dtype=np.uint64) + _ONE) * _M2))
-        out = np.empty((len(draws), len(h)))
-        for d, draw in enumerate(draws):
-            out[d] = (_mix_reference(h ^ np.uint64(draw & 0xFFFFFFFF)) >> _S11).astype(np.float64)
-            out[d] *= _TO_UNIT
+    prefix = rng.stream_prefix_u64(np.asarray(step_keys, dtype=np.uint64)[world], stream)
+    bits = rng.finish_draws_u64(prefix, robot, draws)
+    out = np.empty((len(draws), len(prefix)))
+    for d, b in enumerate(bits):
+        out[d] = rng.to_unit(b)
     return out
 
 
