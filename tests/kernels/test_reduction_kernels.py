@@ -35,8 +35,13 @@ def _indptr(counts: list[int]) -> np.ndarray:
 
 
 def _bits(a: np.ndarray) -> np.ndarray:
+    """The bits of ``a``, every NaN as one pattern: which NaN's payload an addition of two NaNs keeps
+    is the compiler's and the CPU's choice (IEEE 754 leaves it open, and no result reads it), while
+    every other bit, the sign of a zero included, must match."""
     a = np.ascontiguousarray(a)
-    return a.view(np.int64) if a.dtype == np.float64 else a
+    if a.dtype != np.float64:
+        return a
+    return np.where(np.isnan(a), np.float64(np.nan), a).view(np.int64)
 
 
 @st.composite
