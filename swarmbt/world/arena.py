@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
 from swarmbt import pmath
+from swarmbt.kernels.contacts import capsule_contacts
 from swarmbt.world.physics import WALL_THICKNESS  # a polygon's edges are as thick as the ring
 
 if TYPE_CHECKING:
@@ -245,26 +246,13 @@ class Arena:
             return Contacts(self.reach, _EMPTY_I, _EMPTY_I, _EMPTY_I, _EMPTY_F, _EMPTY_F, _EMPTY_F, _EMPTY_F)
         # each robot's cell of the table: its candidates, no library call in the step (a robot off
         # the table is further than the query radius from every sample: it has none)
-        nx, ny = self.cell_shape
-        gx = np.floor((flat[:, 0] - self.cell_origin[0]) / self.cell_size)
-        gy = np.floor((flat[:, 1] - self.cell_origin[1]) / self.cell_size)
-        inside = (gx >= 0) & (gx < nx) & (gy >= 0) & (gy < ny)
-        cell = np.where(inside, gx * ny + gy, 0.0).astype(np.intp)
-        first = self.cell_ptr[cell]
-        counts = np.where(inside, self.cell_ptr[cell + 1] - first, 0)
-        near = np.flatnonzero(counts)
-        counts = counts[near]
-        total = int(counts.sum())
-        rows = np.repeat(near, counts)
-        # position of each pair within its robot's run, then the capsule listed there
-        starts = np.cumsum(counts) - counts
-        offset = np.arange(total, dtype=np.intp) - np.repeat(starts, counts)
-        k = self.cell_caps[np.repeat(first[near], counts) + offset]
-        dx, dy, norm, surface = nearest_offsets(flat[rows, 0], flat[rows, 1], self.caps, k)
-        keep = surface <= self.reach
-        rows, k = rows[keep], k[keep]
+        c = self.caps
+        rows, k, dx, dy, norm, surface = capsule_contacts(
+            np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1]), float(self.cell_origin[0]),
+            float(self.cell_origin[1]), float(self.cell_size), int(self.cell_shape[0]), int(self.cell_shape[1]),
+            self.cell_ptr, self.cell_caps, c.ax, c.ay, c.bx, c.by, c.hw, self.reach)
         w, i = np.divmod(rows, n)
-        return Contacts(self.reach, w, i, k, dx[keep], dy[keep], norm[keep], surface[keep])
+        return Contacts(self.reach, w, i, k, dx, dy, norm, surface)
 
     def contacts_brute(self, pos: F64) -> Contacts:
         """:meth:`contacts` by trying every robot against every capsule (for tests and checks)."""

@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from swarmbt import pmath
 from swarmbt.kernels import motion as motion_kernels
+from swarmbt.kernels.contacts import contact_speed_caps
 from swarmbt.world.arena import Contacts
 from swarmbt.world.geometry import NearPairs
 
@@ -86,10 +87,7 @@ def governor(
             raise ValueError("contacts reach too short for the motion governor")
         # the circle's formula for any convex shape: the gap to its nearest point over the speed
         # at which the robot closes on that point (the distance to a convex shape shrinks no faster)
-        w, i = contacts.w, contacts.i
-        safe = np.where(contacts.norm > 0, contacts.norm, 1.0)
-        closing = (cos_h[w, i] * contacts.dx + sin_h[w, i] * contacts.dy) / safe
-        gap = np.maximum(contacts.surface - body_radius, 0.0)
-        toward = closing > 1e-9
-        np.minimum.at(cap, (w[toward], i[toward]), gap[toward] / closing[toward])
+        rows = contacts.w * shape[-1] + contacts.i
+        cap = contact_speed_caps(cap.reshape(-1), rows, contacts.dx, contacts.dy, contacts.norm, contacts.surface,
+                                 c, s, float(body_radius)).reshape(shape)
     return np.minimum(speed, cap)

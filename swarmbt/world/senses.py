@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 
 from swarmbt import pmath
 from swarmbt.bt.context import Senses
+from swarmbt.kernels.contacts import contacts_ahead
 from swarmbt.kernels.senses import proximity
 from swarmbt.world.arena import Contacts
 from swarmbt.world.geometry import NearPairs
@@ -89,9 +90,9 @@ def obstacles_ahead(
     """(worlds, n): an obstacle or a non-circular wall is ahead, as the circular wall is: its surface
     within (1 + ``OBSTACLE_GAP``) body radii of the robot's centre, and the direction to its nearest
     point within the forward cone."""
-    out = np.zeros(shape, dtype=bool)
-    w, i = contacts.w, contacts.i
-    toward = cos_h[w, i] * contacts.dx + sin_h[w, i] * contacts.dy
-    hit = (contacts.surface <= (1.0 + OBSTACLE_GAP) * body_radius) & (toward >= _CONE_COS * contacts.norm)
-    out[w[hit], i[hit]] = True
-    return out
+    n = shape[-1]
+    c, s = (np.ascontiguousarray(v, dtype=np.float64).reshape(-1) for v in (cos_h, sin_h))
+    rows = contacts.w * n + contacts.i
+    flags = contacts_ahead(rows, contacts.dx, contacts.dy, contacts.norm, contacts.surface, c, s,
+                           (1.0 + OBSTACLE_GAP) * body_radius, _CONE_COS, len(c))
+    return flags.reshape(shape)
