@@ -14,6 +14,7 @@ from pydantic import Field
 
 from swarmbt.kernels import heard_rows
 from swarmbt.nodes import (
+    EPOCHS,
     FloodRef,
     GradientRef,
     IndexArray,
@@ -23,12 +24,12 @@ from swarmbt.nodes import (
     SignalRef,
     TickContext,
     constant,
+    flood_version_keys,
     read_rows,
     register,
     status,
     verdict,
 )
-from swarmbt.world.signals import EPOCHS, flood_version_keys
 
 
 @register

@@ -37,12 +37,14 @@ from __future__ import annotations
 
 from swarmbt.bt import status
 from swarmbt.bt.context import IndexArray, KeySpec, TickContext, all_rows, read_rows, write_rows
+from swarmbt.bt.flood_keys import EPOCHS, flood_version_keys
 from swarmbt.bt.node import Node, NodeParams, WorldInfo, register
 from swarmbt.bt.refs import FloodRef, GradientRef, PhaseRef, Reference, RoleRef, SignalRef
 from swarmbt.bt.status import constant, verdict
 from swarmbt.errors import ScenarioError, SwarmBTError
 
 __all__ = [
+    "EPOCHS",
     "FloodRef",
     "GradientRef",
     "IndexArray",
@@ -59,6 +61,7 @@ __all__ = [
     "WorldInfo",
     "all_rows",
     "constant",
+    "flood_version_keys",
     "read_rows",
     "register",
     "status",

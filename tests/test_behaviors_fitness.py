@@ -32,9 +32,8 @@ ALLOWED_IMPORTS = ("swarmbt.nodes", "swarmbt.kernels", "swarmbt.neighbourhood", 
 """Modules (and their submodules) a node module may import; ``from . import x`` (the library's
 own modules) is allowed too."""
 
-KNOWN_IMPORTS = {("signals.py", "swarmbt.world.signals")}
-"""Imports not yet moved: a lowerable flood's key names and epoch count, which move below the node
-library with the signals rewrite (pyproject.toml ignores the same import)."""
+KNOWN_IMPORTS: set[tuple[str, str]] = set()
+"""Imports not yet moved out of the node library's way (none left)."""
 
 ARRAY_MAKERS = {"array", "asarray", "zeros", "ones", "empty", "full", "arange", "linspace", "zeros_like",
                 "ones_like", "empty_like", "full_like"}
