@@ -73,6 +73,14 @@ def compiled(function: F) -> F:
     return numba.jit(**JIT_OPTIONS)(function)
 
 
+def flat_f64(a: Any) -> Any:
+    """``a`` as a flat, contiguous float64 array (no copy where it already is one): the form a
+    compiled loop takes its per-robot inputs in."""
+    import numpy as np
+
+    return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
+
+
 _local = threading.local()
 
 
@@ -119,4 +127,6 @@ def choose(reference: F, twin: F) -> F:
     return kernel  # type: ignore[return-value]
 
 
-__all__ = ["CHOICES", "ENV", "JIT_OPTIONS", "MODE", "choose", "compiled", "reference_kernels", "use_reference"]
+__all__ = [
+    "CHOICES", "ENV", "JIT_OPTIONS", "MODE", "choose", "compiled", "flat_f64", "reference_kernels", "use_reference",
+]

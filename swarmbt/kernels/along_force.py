@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from swarmbt.kernels._compile import choose, compiled
+from swarmbt.kernels._compile import choose, compiled, flat_f64
 
 F64 = NDArray[np.float64]
 
@@ -81,9 +81,9 @@ def _along_force_compiled(
         return np.ascontiguousarray(np.asarray(a).astype(bool, copy=False)).reshape(-1)
 
     return _along_force_loop(
-        np.ascontiguousarray(fx, dtype=np.float64).reshape(-1), np.ascontiguousarray(fy, dtype=np.float64).reshape(-1),
+        flat_f64(fx), flat_f64(fy),
         flags(at_nest), flags(puller), np.ascontiguousarray(crowd, dtype=np.int64).reshape(-1),
-        np.ascontiguousarray(coin, dtype=np.float64).reshape(-1), float(gain), float(deadband), bool(hold_at_nest),
+        flat_f64(coin), float(gain), float(deadband), bool(hold_at_nest),
         int(nest_crowd), float(leave_chance), bool(use_coin),
     )
 

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swarmbt import pmath
-from swarmbt.kernels._compile import choose, compiled
+from swarmbt.kernels._compile import choose, compiled, flat_f64
 from swarmbt.kernels.pmath import sincos_scalar
 
 F64 = NDArray[np.float64]
@@ -74,9 +74,9 @@ def _clock_force_compiled(
     period_per_hop: float,
     wait_for_nest: bool = True,
 ) -> tuple[F64, F64, F64]:
-    th = np.ascontiguousarray(theta, dtype=np.float64).reshape(-1)
-    hd = np.ascontiguousarray(heading, dtype=np.float64).reshape(-1)
-    hp = np.ascontiguousarray(hops, dtype=np.float64).reshape(-1)  # hop counts: integers, exact
+    th = flat_f64(theta)
+    hd = flat_f64(heading)
+    hp = flat_f64(hops)  # hop counts: integers, exact
     return _clock_force_loop(th, hd, hp, float(c), float(period_base), float(period_per_hop), bool(wait_for_nest))
 
 

@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swarmbt import pmath
-from swarmbt.kernels._compile import choose, compiled
+from swarmbt.kernels._compile import choose, compiled, flat_f64
 from swarmbt.kernels.pmath import atan2_scalar, wrap_angle_scalar
 from swarmbt.kernels.reductions import segment_any_reference, segment_sums_reference
 
@@ -119,13 +119,10 @@ def _track_line_compiled(
     angle: ArrayLike,
     max_jump: float,
 ) -> tuple[NDArray[np.bool_], F64, F64]:
-    def f64(a: ArrayLike) -> F64:
-        return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
-
     return _track_line_loop(
-        np.ascontiguousarray(indptr, dtype=np.intp), np.ascontiguousarray(values), f64(rel_x), f64(rel_y),
+        np.ascontiguousarray(indptr, dtype=np.intp), np.ascontiguousarray(values), flat_f64(rel_x), flat_f64(rel_y),
         np.ascontiguousarray(rows, dtype=np.intp), np.ascontiguousarray(own, dtype=np.int64).reshape(-1),
-        f64(compass), f64(last), f64(angle), float(max_jump),
+        flat_f64(compass), flat_f64(last), flat_f64(angle), float(max_jump),
     )
 
 

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swarmbt import pmath as _np_pmath
-from swarmbt.kernels._compile import choose, compiled
+from swarmbt.kernels._compile import choose, compiled, flat_f64
 
 F64 = NDArray[np.float64]
 
@@ -347,13 +347,9 @@ def _hypot_loop(x: F64, y: F64) -> F64:
     return out
 
 
-def _flat(x: ArrayLike) -> F64:
-    return np.ascontiguousarray(x, dtype=np.float64).reshape(-1)
-
-
 def _unary(loop: Callable[[F64], F64]) -> Callable[[ArrayLike], F64]:
     def twin(x: ArrayLike) -> F64:
-        return loop(_flat(x)).reshape(np.shape(x))
+        return loop(flat_f64(x)).reshape(np.shape(x))
 
     return twin
 
@@ -361,13 +357,13 @@ def _unary(loop: Callable[[F64], F64]) -> Callable[[ArrayLike], F64]:
 def _binary(loop: Callable[[F64, F64], F64]) -> Callable[[ArrayLike, ArrayLike], F64]:
     def twin(a: ArrayLike, b: ArrayLike) -> F64:
         aa, bb = np.broadcast_arrays(np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64))
-        return loop(_flat(aa), _flat(bb)).reshape(aa.shape)
+        return loop(flat_f64(aa), flat_f64(bb)).reshape(aa.shape)
 
     return twin
 
 
 def _sincos_compiled(x: ArrayLike) -> tuple[F64, F64]:
-    s, c = _sincos_loop(_flat(x))
+    s, c = _sincos_loop(flat_f64(x))
     shape = np.shape(x)
     return s.reshape(shape), c.reshape(shape)
 

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from swarmbt import pmath
-from swarmbt.kernels._compile import choose, compiled
+from swarmbt.kernels._compile import choose, compiled, flat_f64
 from swarmbt.kernels.pmath import sincos_scalar
 
 F64 = NDArray[np.float64]
@@ -129,11 +129,9 @@ def _random_walk_compiled(
     max_turn: float,
     speed: float,
 ) -> tuple[F64, F64, F64]:
-    def f64(a: ArrayLike) -> F64:
-        return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
-
     return _random_walk_loop(
-        f64(turn), f64(u_new), f64(u_angle), np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1), f64(u_side),
+        flat_f64(turn), flat_f64(u_new), flat_f64(u_angle), np.ascontiguousarray(blocked, dtype=np.bool_).reshape(-1),
+        flat_f64(u_side),
         float(turn_chance), float(max_angle), float(max_turn), float(speed),
     )
 
