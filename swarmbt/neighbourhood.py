@@ -59,7 +59,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from swarmbt.kernels import pmath as kernel_math
 from swarmbt.kernels import reductions
-from swarmbt.world.neighbours import Neighbours
+from swarmbt.pairs import Neighbours
 
 IntArray = NDArray[np.intp]
 F64 = NDArray[np.float64]

@@ -22,13 +22,13 @@ from swarmbt.bt.node import WorldInfo
 from swarmbt.bt.runner import EXECUTORS
 from swarmbt.errors import ScenarioError, did_you_mean
 from swarmbt.kernels import pmath as kernel_math
+from swarmbt.pairs import NearPairs
 from swarmbt.phases import PhaseMachine
 from swarmbt.results import RunReport, RunResult
 from swarmbt.scenario.model import Scenario
 from swarmbt.world.arena import Arena, Contacts
 from swarmbt.world.faults import Faults, FaultState
 from swarmbt.world.food import FoodSources, plain_food
-from swarmbt.world.geometry import NearPairs
 from swarmbt.world.layout import pullers_of, source_positions, start_poses
 from swarmbt.world.metrics import Metrics
 from swarmbt.world.motion import governor, unicycle

@@ -51,10 +51,10 @@ from swarmbt.bt.runner import ExecutorKind, TreeRunner, build_runner
 from swarmbt.bt.scripted import IsolatedRegistry
 from swarmbt.bt.spec import CompositeSpec, DecoratorSpec, LeafSpec, TreeSpec, iter_nodes, parse_tree
 from swarmbt.errors import KeyPath, ScenarioError, SwarmBTError, did_you_mean
+from swarmbt.pairs import ahead_of, left_of
 from swarmbt.scenario.checks import TreeLibrary
 from swarmbt.scenario.model import SwarmSpec
 from swarmbt.scenario.yamlsafe import PositionMap
-from swarmbt.world.geometry import ahead_of, left_of
 from swarmbt.world.layout import pullers_of
 from swarmbt.world.signals import signal_keys
 

@@ -47,3 +47,9 @@ def test_violations_are_caught_function_level_imports_counted_type_checking_impo
     assert "swarmbt.bt._probe -> swarmbt.sim (l.5)" in done.stdout  # layers (and a cycle through sim)
     assert "swarmbt.world._probe -> swarmbt (l.1)" in done.stdout  # the package's top
     assert "swarmbt.world.physics" not in done.stdout
+
+
+def test_no_contract_ignores_an_import() -> None:
+    """Zero cycles and zero upward imports means none is waived: no contract lists ignored imports."""
+    contracts = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"]
+    assert [c["id"] for c in contracts if c.get("ignored_imports")] == []

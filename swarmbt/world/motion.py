@@ -24,8 +24,8 @@ from numpy.typing import NDArray
 from swarmbt import pmath
 from swarmbt.kernels import motion as motion_kernels
 from swarmbt.kernels.contacts import contact_speed_caps
+from swarmbt.pairs import NearPairs
 from swarmbt.world.arena import Contacts
-from swarmbt.world.geometry import NearPairs
 
 
 def unicycle(

@@ -18,8 +18,8 @@ from swarmbt import pmath
 from swarmbt.bt.context import Senses
 from swarmbt.kernels.contacts import contacts_ahead
 from swarmbt.kernels.senses import proximity
+from swarmbt.pairs import NearPairs
 from swarmbt.world.arena import Contacts
-from swarmbt.world.geometry import NearPairs
 
 if TYPE_CHECKING:
     from swarmbt.scenario.model import Scenario
