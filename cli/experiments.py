@@ -464,7 +464,14 @@ def report(
         # checked before anything is written: no, or unknown, series is bad input (exit 2)
         columns = choose_series_columns(db, stored["columns"], series_column)
     _exports(db, csv=csv, parquet=parquet, quiet=as_json)
+    from .ablation import ablation_of, ablation_table
+
+    ablation = ablation_of(db, result)
     written = _plots(result, plots)
+    if plots is not None and any(r.effect is not None for r in ablation):
+        from swarmbt.experiments.ablation_figures import write_ablation_figure
+
+        written.append(write_ablation_figure(ablation, plots))
     if series and plots is not None:
         from swarmbt.experiments.seriesplot import write_series_figures
 
@@ -472,10 +479,13 @@ def report(
     if as_json:
         doc = result.to_json()
         doc["series"] = stored
+        doc["ablation"] = [r.to_json() for r in ablation]
         doc["plots"] = [str(p) for p in written]
         output.print_json(doc)
         return
     print_report(result)
+    if ablation:
+        output.out().print(ablation_table(ablation))
     if stored["runs"]:
         strides = ", ".join(str(k) for k in stored["every"])
         hint = "" if series else "; plot them with --series --plots DIR"

@@ -1,0 +1,83 @@
+"""The ablation table of ``swarmbt report``: one row per variant of the ablation sweep, with each
+addition's paired effect (:mod:`swarmbt.experiments.ablation`)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from rich.table import Table
+
+from swarmbt.experiments.ablation import AblationRow, ablation_rows, variant_of
+from swarmbt.experiments.regions import Boundary
+from swarmbt.experiments.report import Report
+from swarmbt.experiments.store import ResultsStore
+
+
+def ablation_of(db: Path, report: Report) -> tuple[AblationRow, ...]:
+    """The ablation rows of the database at ``db`` (whose report is ``report``); empty, without
+    reading the runs again, when no scenario is an ablation variant beside a base."""
+    kinds = {v.kind for s in report.series if (v := variant_of(s.label)) is not None}
+    if not kinds & {"minus", "plus", "switches-off"}:
+        return ()
+    with ResultsStore.open(db) as store:
+        rows = [r for r in store.iter_rows() if variant_of(r.scenario) is not None]
+    return ablation_rows(report, rows)
+
+
+def _pct(x: float | None) -> str:
+    return "—" if x is None else f"{100 * x:.0f}%"
+
+
+def _end(x: float) -> str:
+    if x == float("inf"):
+        return "beyond"
+    if x == float("-inf"):
+        return "before"
+    return f"{x:.2f}"
+
+
+def _boundary(b: Boundary | None) -> str:
+    if b is None:
+        return "—"
+    return f"{_end(b.estimate)} ({_end(b.low)}–{_end(b.high)})"
+
+
+def _variant(row: AblationRow) -> str:
+    v = row.variant
+    if v.kind == "minus":
+        return f"shipped − {v.addition}"
+    if v.kind == "plus":
+        return f"literal + {v.addition}"
+    return v.kind
+
+
+def ablation_table(rows: Sequence[AblationRow]) -> Table:
+    """Success over r1–r3 and the whole world both ways, time found, the boundary, the paired effect
+    on whole-world success against the variant's base, and the gradient → sweeper synchrony."""
+    table = Table(title="ablation: every variant, and each addition's paired effect")
+    for header, justify in (
+        ("algorithm", "left"), ("variant", "left"), ("runs", "right"), ("r1–r3", "right"),
+        ("whole (distance)", "right"), ("whole (area)", "right"), ("time found", "right"),
+        ("boundary (m, 95 %)", "right"), ("effect on whole, 95 %", "right"),
+        ("latency median", "right"), ("never contacted", "right"),
+    ):
+        table.add_column(header, justify=justify)  # type: ignore[arg-type]
+    for r in rows:
+        s = r.series
+        e = r.effect
+        effect = "—" if e is None else f"{100 * e.mean:+.0f} ({100 * e.low:+.0f} to {100 * e.high:+.0f})"
+        w = s.whole
+        time = "—" if w.time_found_mean is None else f"{w.time_found_mean:.0f} ± {w.time_found_sd or 0:.0f}"
+        table.add_row(
+            r.variant.algorithm, _variant(r), str(s.whole.runs), _pct(s.near.success_rate),
+            _pct(s.whole.success_rate), _pct(s.whole_area.success_rate if s.whole_area is not None else None),
+            time, _boundary(r.boundary), effect,
+            "—" if r.latency_median is None else f"{r.latency_median:g}",
+            "—" if r.unreached_worlds is None else f"{r.unreached_worlds}/{r.switch_worlds}",
+        )
+    table.caption = ("effect: paired difference in whole-world success (points) against the base, world by world "
+                     "(shipped − X against shipped, literal + X against literal); latency: the gradient → sweeper "
+                     "switch's median over worlds of the slowest robot's contact latency (steps); never contacted: "
+                     "worlds with robots no radio path to a switched robot ever reached, of the worlds that switched")
+    return table
