@@ -21,7 +21,8 @@ DISTANCE = "world.food.distance"
 def runs(scenario: str, found_by_seed: dict[int, bool], distance: float = 1.0) -> list[RunRow]:
     return [
         run_row(scenario=scenario, scenario_file=f"{scenario}.yaml",
-                scenario_hash=f"{scenario}-{distance}".ljust(64, "0"), grid={DISTANCE: distance}, food_distance=distance, seed=seed, found=found,
+                scenario_hash=f"{scenario}-{distance}".ljust(64, "0"), grid={DISTANCE: distance},
+                food_distance=distance, seed=seed, found=found,
                 time_found=100 + seed if found else None, found_in_phase=scenario if found else None)
         for seed, found in found_by_seed.items()
     ]
