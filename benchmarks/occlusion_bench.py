@@ -5,8 +5,8 @@ all-pairs test, and pymunk's own segment queries.
     python benchmarks/occlusion_bench.py --json
 
 The layout is ``swarmbt bench``'s ``occlusion_ratio_1x1000``: one world of the shipped gradient
-scenario at 1,000 robots (the start cluster 0.45 m apart, the 1.5 m range), a few steps in, among
-100 walls 1 m long scattered over the cluster (:func:`swarmbt.bench.walls`); the links are every
+scenario at 1,000 robots (the 1.5 m range), a few steps in, among 100 walls 1 m long
+(:func:`swarmbt.bench.walls`), the robots scattered among them; the links are every
 ordered pair in range. Each figure answers "which of these links are blocked":
 
 * ``grid`` -- :class:`swarmbt.world.occlusion.Occlusion` (what the simulation runs);
@@ -48,8 +48,12 @@ def layout(robots: int, segments: int) -> tuple[Neighbours, np.ndarray, np.ndarr
     folder = bench.scenarios_dir()
     comm_range = load_scenario(folder / "gradient.yaml", []).model.swarm.comm_range
     walls = bench.walls(robots, 0.3 * comm_range, segments)
+    reach = bench.walls_reach(robots, 0.3 * comm_range)
+    placed = [f"world.obstacles={json.dumps(walls)}",  # as bench.occlusion_step places them
+              f"swarm.start={json.dumps({'scatter': {'at': [0.0, 0.0], 'radius': reach}})}",
+              f"world.food={json.dumps({'distance': 1.2 * reach, 'bearing': 0.0})}"]
     loaded = load_scenario(folder / "gradient.yaml", [*bench.scaled(robots, comm_range), "swarm.occlusion=true",
-                                                      f"world.obstacles={json.dumps(walls)}"])
+                                                      *placed])
     sim = Simulation(loaded.model, loaded.trees, [0], steps=10**9)
     for _ in range(5):
         sim.step()

@@ -53,6 +53,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from swarmbt.kernels._compile import flat_f64
+from swarmbt.kernels.occlusion import hits_capsules, hits_discs, occluded_links
 from swarmbt.world.neighbours import Neighbours
 
 if TYPE_CHECKING:
@@ -145,59 +147,10 @@ def _convex(arena: ArenaSpec) -> bool:
     return sum(signs[k] != signs[k - 1] for k in range(len(signs))) <= 2
 
 
-# -- the exact test -----------------------------------------------------------------------------------
+# -- the exact test (swarmbt.kernels.occlusion) -----------------------------------------------------
 
-
-def _orient(ax: F64, ay: F64, bx: F64, by: F64, px: F64, py: F64) -> F64:
-    """Sign of the cross product (B - A) × (P - A): 1 left of A→B, -1 right, 0 on its line."""
-    return np.sign((bx - ax) * (py - ay) - (by - ay) * (px - ax))
-
-
-def _dist2(px: F64, py: F64, ax: F64, ay: F64, bx: F64, by: F64) -> F64:
-    """Squared distance from P to the segment AB (a point if A = B)."""
-    ex, ey = bx - ax, by - ay
-    wx, wy = px - ax, py - ay
-    len2 = ex * ex + ey * ey
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = (wx * ex + wy * ey) / len2
-    t = np.where(len2 > 0, np.minimum(np.maximum(t, 0.0), 1.0), 0.0)
-    dx = wx - t * ex
-    dy = wy - t * ey
-    return dx * dx + dy * dy
-
-
-def _meet(px: F64, py: F64, qx: F64, qy: F64, ax: F64, ay: F64, bx: F64, by: F64) -> Bools:
-    """Whether the closed segments PQ and AB share a point (touching and collinear overlap included)."""
-    o1, o2 = _orient(ax, ay, bx, by, px, py), _orient(ax, ay, bx, by, qx, qy)
-    o3, o4 = _orient(px, py, qx, qy, ax, ay), _orient(px, py, qx, qy, bx, by)
-    meet = (o1 * o2 <= 0) & (o3 * o4 <= 0)
-    line = np.flatnonzero((o1 == 0) & (o2 == 0) & (o3 == 0) & (o4 == 0))  # all on one line: rare
-    if len(line):
-        px, py, qx, qy = px.take(line), py.take(line), qx.take(line), qy.take(line)
-        ax, ay, bx, by = ax.take(line), ay.take(line), bx.take(line), by.take(line)
-        meet[line] = ((np.maximum(px, qx) >= np.minimum(ax, bx)) & (np.maximum(ax, bx) >= np.minimum(px, qx))
-                      & (np.maximum(py, qy) >= np.minimum(ay, by)) & (np.maximum(ay, by) >= np.minimum(py, qy)))
-    return np.asarray(meet)
-
-
-def _hits_capsules(px: F64, py: F64, qx: F64, qy: F64, ax: F64, ay: F64, bx: F64, by: F64, half: F64) -> Bools:
-    """Whether each link PQ is blocked by the capsule (AB, half) it is paired with: the segments
-    meet, or one of the four endpoint-to-segment squared distances is below ``half * half`` (the
-    distances computed only where the segments do not meet; one flat array per argument)."""
-    hit = _meet(px, py, qx, qy, ax, ay, bx, by)
-    rest = np.flatnonzero(~hit & (half > 0))
-    if len(rest):
-        px, py, qx, qy = px.take(rest), py.take(rest), qx.take(rest), qy.take(rest)
-        ax, ay, bx, by, h = ax.take(rest), ay.take(rest), bx.take(rest), by.take(rest), half.take(rest)
-        d2 = np.minimum(np.minimum(_dist2(px, py, ax, ay, bx, by), _dist2(qx, qy, ax, ay, bx, by)),
-                        np.minimum(_dist2(ax, ay, px, py, qx, qy), _dist2(bx, by, px, py, qx, qy)))
-        hit[rest] = d2 < h * h
-    return hit
-
-
-def _hits_discs(px: F64, py: F64, qx: F64, qy: F64, cx: F64, cy: F64, r: F64) -> Bools:
-    """Whether each link PQ passes closer than ``r`` to the centre C it is paired with."""
-    return np.asarray(_dist2(cx, cy, px, py, qx, qy) < r * r)
+_hits_capsules = hits_capsules
+_hits_discs = hits_discs
 
 
 def _ends(links: Neighbours, x: F64, y: F64, at: IntArray | None = None) -> tuple[F64, F64, F64, F64]:
@@ -259,18 +212,24 @@ class Occlusion:
         self.nx = int(np.floor((float(hi_x.max()) - self.x0) / self.cell)) + 1 if len(item) else 1
         self.ny = int(np.floor((float(hi_y.max()) - self.y0) / self.cell)) + 1 if len(item) else 1
         box, key = self._cells(lo_x, hi_x, lo_y, hi_y)
-        self._lo_x, self._hi_x, self._lo_y, self._hi_y = self._whole_boxes()
         ex, ey = occ.bx - occ.ax, occ.by - occ.ay
         len2 = ex * ex + ey * ey
         # for the side filter only, which needs each length to within a rounding: where the squares
         # fall below the normal floats (a segment shorter than about 1.5e-154 m) they have lost
         # most of their bits, or all (a subnormal ``ey`` squares to 0), and the filter is skipped
         # (an infinite length: never "apart"); the exact test treats such a segment as its point A
-        self._length = np.where(len2 >= np.finfo(np.float64).tiny, np.sqrt(len2), np.inf)
+        length = np.where(len2 >= np.finfo(np.float64).tiny, np.sqrt(len2), np.inf)
         many = max(1, len(occ))
         cells, items = np.divmod(np.unique(key.astype(np.int64) * many + item.take(box)), many)
-        self._items = items.astype(np.intp)
-        self._ptr = np.searchsorted(cells, np.arange(self.nx * self.ny + 1)).astype(np.intp)
+        ptr = np.searchsorted(cells, np.arange(self.nx * self.ny + 1)).astype(np.intp)
+        self.index = (self.x0, self.y0, self.cell, self.nx, self.ny, ptr, items.astype(np.intp),
+                      np.ascontiguousarray(np.stack(self._whole_boxes()).reshape(4, -1)),
+                      np.ascontiguousarray(length, dtype=np.float64),
+                      np.ascontiguousarray(np.stack([occ.ax, occ.ay, occ.bx, occ.by, occ.half]).reshape(5, -1)),
+                      np.ascontiguousarray(np.stack([occ.cx, occ.cy, occ.r]).reshape(3, -1)))
+        """What :func:`swarmbt.kernels.occlusion.occluded_links` takes after the margin: the grid
+        (origin, cell, cells per axis), its CSR table of occluders per cell, and the occluders'
+        boxes, lengths (for the side filter), capsules and discs as rows of 2-D arrays."""
 
     @classmethod
     def of_world(cls, world: WorldSpec, comm_range: float) -> Occlusion:
@@ -349,89 +308,14 @@ class Occlusion:
         return out
 
     def _blocked_at(self, links: Neighbours, x: F64, y: F64, which: IntArray) -> Bools:
-        """:meth:`blocked` for the links ``which`` (indices into ``links``), one answer each.
-
-        A link's box, grown by the margin, spans the cells from the smaller to the larger of its
-        two robots' cells (the cell of a coordinate is monotone in it), so the cells are found per
-        robot and a link costs a few integer operations until it meets an occluder's cell. Its
-        candidates are then narrowed by boxes and by sides (a link with both ends on one side of
-        a capsule's line, farther from it than the half-width and the margin, cannot be blocked by
-        it), and the exact test decides.
-        """
-        out = np.zeros(len(which), dtype=np.bool_)
+        """:meth:`blocked` for the links ``which`` (indices into ``links``), one answer each: the
+        kernel :func:`swarmbt.kernels.occlusion.occluded_links` walks each link's cells, filters
+        their occluders by boxes and sides, and the exact test decides."""
         if not len(which):
-            return out
+            return np.zeros(0, dtype=np.bool_)
         margin = 1e-6 * (1.0 + max(self._scale, _largest(x), _largest(y)))
-        gx0, gx1 = self._axis(x, margin, self.x0, self.nx)
-        gy0, gy1 = self._axis(y, margin, self.y0, self.ny)
-        r, s = links.receivers.take(which), links.senders.take(which)
-        lx0 = np.minimum(gx0.take(r), gx0.take(s))
-        lx1 = np.maximum(gx1.take(r), gx1.take(s))
-        ly0 = np.minimum(gy0.take(r), gy0.take(s))
-        ly1 = np.maximum(gy1.take(r), gy1.take(s))
-        # only links whose box meets the grid at all
-        inside = np.flatnonzero((lx1 >= 0) & (lx0 < self.nx) & (ly1 >= 0) & (ly0 < self.ny))
-        if not len(inside):
-            return out
-        if len(inside) < len(which):  # some links lie beside the grid: leave them out
-            lx0, lx1, ly0, ly1 = lx0.take(inside), lx1.take(inside), ly0.take(inside), ly1.take(inside)
-            which = which.take(inside)
-        lx0, lx1 = np.maximum(lx0, 0), np.minimum(lx1, self.nx - 1)
-        ly0, ly1 = np.maximum(ly0, 0), np.minimum(ly1, self.ny - 1)
-        ends = _ends(links, x, y, which)
-        bx0, bx1 = np.minimum(ends[0], ends[2]) - margin, np.maximum(ends[0], ends[2]) + margin
-        by0, by1 = np.minimum(ends[1], ends[3]) - margin, np.maximum(ends[1], ends[3]) + margin
-        span_x, span_y = int((lx1 - lx0).max()), int((ly1 - ly0).max())
-        found_link, found_key = [], []
-        for i in range(span_x + 1):
-            for j in range(span_y + 1):
-                at = np.flatnonzero((lx0 + i <= lx1) & (ly0 + j <= ly1)) if i or j else np.arange(len(inside))
-                found_link.append(at)
-                found_key.append((ly0.take(at) + j) * self.nx + lx0.take(at) + i)
-        link, key = np.concatenate(found_link), np.concatenate(found_key)
-        start = self._ptr.take(key)
-        count = self._ptr.take(key + 1) - start
-        busy = np.flatnonzero(count)  # most cells a link touches hold no occluder
-        link, start, count = link.take(busy), start.take(busy), count.take(busy)
-        cand = np.repeat(link, count)
-        item = self._items.take(np.repeat(start - (np.cumsum(count) - count), count) + np.arange(len(cand)))
-        # boxes (a cheap, safe filter: the margin again), then the ends of the links left
-        near = ((bx1.take(cand) >= self._lo_x.take(item)) & (bx0.take(cand) <= self._hi_x.take(item))
-                & (by1.take(cand) >= self._lo_y.take(item)) & (by0.take(cand) <= self._hi_y.take(item)))
-        keep = np.flatnonzero(near)
-        cand, item = cand.take(keep), item.take(keep)
-        px, py, qx, qy = ends[0].take(cand), ends[1].take(cand), ends[2].take(cand), ends[3].take(cand)
-        o = self.occ
-        capsule = np.flatnonzero(item < o.capsules)
-        if len(capsule):
-            sg = item.take(capsule)
-            ax, ay, ex, ey = o.ax.take(sg), o.ay.take(sg), o.bx.take(sg) - o.ax.take(sg), o.by.take(sg) - o.ay.take(sg)
-            c1 = ex * (py.take(capsule) - ay) - ey * (px.take(capsule) - ax)
-            c2 = ex * (qy.take(capsule) - ay) - ey * (qx.take(capsule) - ax)
-            clear = (o.half.take(sg) + margin) * self._length.take(sg)
-            apart = ((c1 > clear) & (c2 > clear)) | ((c1 < -clear) & (c2 < -clear))
-            capsule = capsule.take(np.flatnonzero(~apart))
-            sg = item.take(capsule)
-            hit = _hits_capsules(px.take(capsule), py.take(capsule), qx.take(capsule), qy.take(capsule),
-                                 o.ax.take(sg), o.ay.take(sg), o.bx.take(sg), o.by.take(sg), o.half.take(sg))
-            out[inside.take(cand.take(capsule)[hit])] = True
-        disc = np.flatnonzero(item >= o.capsules)
-        if len(disc):
-            d = item.take(disc) - o.capsules
-            hit = _hits_discs(px.take(disc), py.take(disc), qx.take(disc), qy.take(disc),
-                              o.cx.take(d), o.cy.take(d), o.r.take(d))
-            out[inside.take(cand.take(disc)[hit])] = True
-        return out
-
-    def _axis(self, v: F64, margin: float, v0: float, cells: int) -> tuple[IntArray, IntArray]:
-        """Each robot's lowest and highest cell along one axis of its position ± ``margin``, limited
-        to one cell beyond the grid on either side (robots at non-finite positions: anywhere, they
-        have no links)."""
-        v = np.where(np.isfinite(v), v, v0)
-        g = self.cell
-        lo = np.clip(np.floor((v - margin - v0) / g), -1, cells).astype(np.intp)
-        hi = np.clip(np.floor((v + margin - v0) / g), -1, cells).astype(np.intp)
-        return lo, hi
+        return np.asarray(occluded_links(links.receivers.take(which), links.senders.take(which), flat_f64(x),
+                                         flat_f64(y), margin, *self.index))
 
     def at(self, pos: F64) -> Occluded | None:
         """This step's test for robots at ``pos`` (worlds, n, 2); ``None`` with no occluder at all."""
