@@ -339,8 +339,93 @@ def _occluded_links_compiled(receivers: IntArray, senders: IntArray, x: F64, y: 
     return out
 
 
+def occluded_pairs_reference(indptr: IntArray, receivers: IntArray, senders: IntArray, x: F64, y: F64, margin: float,
+                             x0: float, y0: float, cell: float, nx: int, ny: int, ptr: IntArray, items: IntArray,
+                             boxes: F64, length: F64, capsules: F64, discs: F64) -> Bools:
+    """:func:`occluded_links_reference` for every link of a pair structure (``indptr``: receiver
+    ``row``'s links are ``indptr[row]:indptr[row + 1]``, senders ascending), each pair tested once.
+
+    A link and its reverse have the same answer (both are tested lower row first), so only the
+    links from a lower row to a higher are tested, and any link whose reverse is not in the
+    structure; the others copy their reverse's answer, found by a binary search of the links'
+    (receiver, sender) keys, ascending as the structure keeps them.
+    """
+    out = np.zeros(len(receivers), dtype=np.bool_)
+    if not len(receivers):
+        return out
+    r, s, rows = receivers, senders, len(indptr) - 1
+    key = r.astype(np.int64) * rows + s
+    upper = np.flatnonzero(r > s)
+    rev = s.take(upper).astype(np.int64) * rows + r.take(upper)
+    at = np.minimum(np.searchsorted(key, rev), len(key) - 1)
+    twin = key.take(at) == rev
+    own = np.flatnonzero(r < s)  # a robot is never its own neighbour: such a "link" is left unblocked
+    if not twin.all():
+        own = np.concatenate([own, upper[~twin]])
+    out[own] = occluded_links_reference(r.take(own), s.take(own), x, y, margin, x0, y0, cell, nx, ny, ptr, items,
+                                        boxes, length, capsules, discs)
+    out[upper[twin]] = out.take(at[twin])
+    return out
+
+
+@compiled
+def _occluded_pairs_compiled(indptr: IntArray, receivers: IntArray, senders: IntArray, x: F64, y: F64,
+                             margin: float, x0: float, y0: float, cell: float, nx: int, ny: int, ptr: IntArray,
+                             items: IntArray, boxes: F64, length: F64, capsules: F64, discs: F64) -> Bools:
+    links = len(receivers)
+    out = np.zeros(links, dtype=np.bool_)
+    if links == 0:
+        return out
+    # which links are tested: those whose reverse is not an earlier link (found by a binary search
+    # of the reverse's receiver's senders); the others copy it
+    copy_of = np.full(links, -1, dtype=np.intp)
+    tested = 0
+    for k in range(links):
+        r = receivers[k]
+        s = senders[k]
+        if r == s:
+            copy_of[k] = links  # never in a structure: left unblocked, as the reference leaves it
+            continue
+        if r > s:
+            lo = indptr[s]
+            hi = indptr[s + 1]
+            while lo < hi:
+                mid = (lo + hi) // 2
+                if senders[mid] < r:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            if lo < k and lo < indptr[s + 1] and senders[lo] == r and receivers[lo] == s:
+                copy_of[k] = lo
+                continue
+        tested += 1
+    which_r = np.empty(tested, dtype=np.intp)
+    which_s = np.empty(tested, dtype=np.intp)
+    at = 0
+    for k in range(links):
+        if copy_of[k] < 0:
+            which_r[at] = receivers[k]
+            which_s[at] = senders[k]
+            at += 1
+    found = _occluded_links_compiled(which_r, which_s, x, y, margin, x0, y0, cell, nx, ny, ptr, items, boxes,
+                                     length, capsules, discs)
+    at = 0
+    for k in range(links):
+        if copy_of[k] < 0:
+            out[k] = found[at]
+            at += 1
+        elif copy_of[k] < links:
+            out[k] = out[copy_of[k]]
+    return out
+
+
 occluded_links = choose(occluded_links_reference, _occluded_links_compiled)
 """``occluded_links(receivers, senders, x, y, margin, x0, y0, cell, nx, ny, ptr, items, boxes, length,
 capsules, discs) -> blocked`` (one flag per link; module docstring for the index's arrays)."""
 
-__all__ = ["hits_capsules", "hits_discs", "occluded_links", "occluded_links_reference"]
+occluded_pairs = choose(occluded_pairs_reference, _occluded_pairs_compiled)
+"""``occluded_pairs(indptr, receivers, senders, x, y, margin, x0, y0, cell, nx, ny, ptr, items, boxes,
+length, capsules, discs) -> blocked``: :func:`occluded_links` over a whole pair structure."""
+
+__all__ = ["hits_capsules", "hits_discs", "occluded_links", "occluded_links_reference", "occluded_pairs",
+           "occluded_pairs_reference"]

@@ -54,7 +54,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from swarmbt.kernels._compile import flat_f64
-from swarmbt.kernels.occlusion import hits_capsules, hits_discs, occluded_links
+from swarmbt.kernels.occlusion import hits_capsules, hits_discs, occluded_links, occluded_pairs
 from swarmbt.world.neighbours import Neighbours
 
 if TYPE_CHECKING:
@@ -286,26 +286,14 @@ class Occlusion:
         """Which of ``links`` an occluder blocks (``x``, ``y``: every row's position).
 
         The same bits as :func:`blocked_plain`; the grid only proposes candidates. A link and its
-        reverse have the same answer, so each pair is tested once: the links from a lower row to
-        a higher, and any link whose reverse is not in ``links``; the others copy their reverse's
-        answer (found by a binary search of the links' (receiver, sender) keys, ascending as the
-        structure keeps them).
+        reverse have the same answer, so the kernel
+        (:func:`swarmbt.kernels.occlusion.occluded_pairs`) tests each pair once and the reverse
+        copies it.
         """
-        out = np.zeros(len(links), dtype=np.bool_)
         if not len(links) or not len(self.occ):
-            return out
-        r, s = links.receivers, links.senders
-        key = r.astype(np.int64) * links.rows + s
-        upper = np.flatnonzero(r > s)
-        rev = s.take(upper).astype(np.int64) * links.rows + r.take(upper)
-        at = np.minimum(np.searchsorted(key, rev), len(key) - 1)
-        twin = key.take(at) == rev
-        own = np.flatnonzero(r < s)
-        if not twin.all():
-            own = np.concatenate([own, upper[~twin]])
-        out[own] = self._blocked_at(links, x, y, own)
-        out[upper[twin]] = out.take(at[twin])
-        return out
+            return np.zeros(len(links), dtype=np.bool_)
+        return np.asarray(occluded_pairs(links.indptr, links.receivers, links.senders, flat_f64(x), flat_f64(y),
+                                         self._margin(x, y), *self.index))
 
     def _blocked_at(self, links: Neighbours, x: F64, y: F64, which: IntArray) -> Bools:
         """:meth:`blocked` for the links ``which`` (indices into ``links``), one answer each: the
@@ -313,9 +301,13 @@ class Occlusion:
         their occluders by boxes and sides, and the exact test decides."""
         if not len(which):
             return np.zeros(0, dtype=np.bool_)
-        margin = 1e-6 * (1.0 + max(self._scale, _largest(x), _largest(y)))
         return np.asarray(occluded_links(links.receivers.take(which), links.senders.take(which), flat_f64(x),
-                                         flat_f64(y), margin, *self.index))
+                                         flat_f64(y), self._margin(x, y), *self.index))
+
+    def _margin(self, x: F64, y: F64) -> float:
+        """How far the grid's look-ups reach beyond a link's box: ``1e-6 × (1 + the largest
+        coordinate)``, of the occluders and of the robots (module docstring)."""
+        return 1e-6 * (1.0 + max(self._scale, _largest(x), _largest(y)))
 
     def at(self, pos: F64) -> Occluded | None:
         """This step's test for robots at ``pos`` (worlds, n, 2); ``None`` with no occluder at all."""

@@ -75,12 +75,19 @@ def test_both_versions_block_what_the_plain_test_blocks(data: st.DataObject, cel
     ok = np.isfinite(x) & np.isfinite(y)  # robots at non-finite positions have no links
     x, y = x[ok], y[ok]
     a, b = np.triu_indices(len(x), k=1)
-    links = from_candidates(1, len(x), np.inf, x, y, a, b)
+    every = from_candidates(1, len(x), np.inf, x, y, a, b)
+    # some links without their reverse (a structure narrowed one way only)
+    links = every.where(data.draw(hnp.arrays(np.bool_, len(every), elements=st.booleans())))
     want = blocked_plain(links, x, y, occ)
     occlusion = Occlusion(occ, cell)
-    every = np.arange(len(links), dtype=np.intp)
+    margin = occlusion._margin(x, y)
+    pairs = (links.indptr, links.receivers, links.senders, x, y, margin, *occlusion.index)
+    assert kernel.occluded_pairs_reference(*pairs).tolist() == want.tolist()
+    assert kernel._occluded_pairs_compiled(*pairs).tolist() == want.tolist()
     assert occlusion.blocked(links, x, y).tolist() == want.tolist()
-    assert occlusion._blocked_at(links, x, y, every).tolist() == want.tolist()
+    each = (links.receivers, links.senders, x, y, margin, *occlusion.index)
+    assert kernel.occluded_links_reference(*each).tolist() == want.tolist()
+    assert kernel._occluded_links_compiled(*each).tolist() == want.tolist()
 
 
 def test_a_subnormal_capsule_a_lone_robot_and_no_links() -> None:
