@@ -14,8 +14,9 @@ robot reads the obstacles.
   circle or rectangle arena, or a convex polygon, is left out: the line between two points inside
   a convex region stays inside it, so its wall never lies between two robots.
 
-**The exact test** (:func:`blocked_plain` and the index both end in it, :func:`_hits_capsules`,
-:func:`_hits_discs`), float64 basic arithmetic only (products, sums, a division, comparisons):
+**The exact test** (:func:`blocked_plain` and the index both end in it; its arithmetic, NumPy and
+compiled, is :mod:`swarmbt.kernels.occlusion`'s), float64 basic arithmetic only (products, sums, a
+division, comparisons):
 
 * a link is blocked by a capsule if the two segments *meet* (orientation tests, below) or if one
   of the four endpoint-to-segment distances is below the half-width (squared distances compared
@@ -38,7 +39,8 @@ wide. Each occluder is cut into pieces no longer than a cell and registered in e
 piece's box (grown by the half-width) overlaps. A link's candidates are the occluders registered in
 the cells its own box (grown by a margin, below) overlaps; the exact test decides. A link far from
 every occluder costs its cell look-up only, so the cost grows with the links near occluders, not
-with links × occluders. The margin, ``1e-6 × (1 + the largest coordinate)``, is far wider than
+with links × occluders; the walk is a compiled kernel, one link at a time, stopping at the first
+occluder that blocks it. The margin, ``1e-6 × (1 + the largest coordinate)``, is far wider than
 the rounding of the exact test and of the piece ends, so the index never drops a link the exact
 test would block: :func:`blocked_plain` (every link against every occluder) gives the same bits,
 which the tests check. Measurements and the alternatives (a k-d tree, pymunk's segment queries):
