@@ -146,3 +146,25 @@ def test_the_ablation_sweep_expands_to_every_variant() -> None:
     # shipped minus a tree switch is the shipped scenario with that one parameter set
     cell = next(c for c in sweep.cells if c.scenario == "gradient-minus-walker_join_rule")
     assert cell.loaded.model.phases.phases["gradient"].tree_with == {"walker_join_rule": False}
+
+
+# scenario-key switch -> (its key, the value that turns it off, a value that binds in a small world)
+KEY_CASES = {
+    "nest_gradient_guard": ("phases.gradient.switch.0.when.any.0.all.1.above", "-1", "-1"),
+    "walker_gradient_max_hops": ("signals.walker_gradient.gradient.max_hops", "40", "2"),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("switch", SCENARIO_KEYS)
+def test_a_scenario_key_switch_changes_the_world_the_same_way_in_both_executors(switch: str) -> None:
+    """Adaptive, 10 robots, food out of reach: seed 1 switches to the sweeper at step 106 without the
+    nest-gradient guard and not by step 150 with it; the walker gradient's hop cap of 8 cannot bind
+    in a field of 10 robots, so a cap of 2 shows the key acting. Both executors agree every way."""
+    key, off, binding = KEY_CASES[switch]
+    base = (*SMALL, "world.food.distance=4.5")
+    on = _digests(_load(SCENARIOS / "adaptive.yaml", *base), 1, 150)
+    unset = _digests(_load(SCENARIOS / "adaptive.yaml", *base, f"{key}={off}"), 1, 150)
+    bound = unset if binding == off else _digests(_load(SCENARIOS / "adaptive.yaml", *base, f"{key}={binding}"), 1, 150)
+    assert on[0] == on[1] and unset[0] == unset[1] and bound[0] == bound[1]
+    assert bound[0] != on[0]
