@@ -46,11 +46,11 @@ from typing import Any
 
 import numpy as np
 
-from swarmbt import pmath
 from swarmbt.bt import status
 from swarmbt.bt.context import Blackboard, KeySpec, TickContext
 from swarmbt.bt.runner import ExecutorKind, TreeRunner, build_runner
 from swarmbt.errors import SwarmBTError
+from swarmbt.kernels import pmath
 from swarmbt.scenario.checks import LIBRARY_DIR
 from swarmbt.scenario.loader import LoadedScenario, load_scenario
 from swarmbt.scenario.model import MAX_ROBOTS, Scenario
@@ -65,7 +65,10 @@ sections, never inside one, so a display costs the figures nothing."""
 
 
 class _Wander:
-    """A one-node tree: top speed, heading re-drawn at random now and then, stop at obstacles."""
+    """A one-node tree: top speed, heading re-drawn at random now and then, stop at obstacles.
+
+    Written as a node author would, on the public kernels (the compiled portable ``sincos``), so
+    the world-step figures time the simulation around a node, not NumPy's per-call cost."""
 
     def __init__(self) -> None:
         self.stream = 1
