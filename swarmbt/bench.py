@@ -77,7 +77,8 @@ class _Wander:
         return {}
 
     def tick(self, ctx: TickContext, idx: np.ndarray) -> np.ndarray:
-        turn = np.where(ctx.uniform(self.stream, idx) < 0.1, (ctx.uniform(self.stream, idx, 1) - 0.5) * 3.0, 0.0)
+        chance, angle = ctx.uniforms(self.stream, idx, (0, 1))
+        turn = np.where(chance < 0.1, (angle - 0.5) * 3.0, 0.0)
         v = np.where(ctx.senses.obstacle_ahead[idx], 0.0, ctx.hardware.max_speed)
         sin, cos = pmath.sincos(turn)
         ctx.set_motion(idx, v * cos + 1e-3, v * sin + np.where(v == 0, 0.01, 0.0))
