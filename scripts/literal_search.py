@@ -10,7 +10,8 @@ algorithm) at every point of a grid over the sweep tree's open constants, all se
 batched in one ``Simulation``. The objective never names a distance of the paper's table or where
 food is found; it asks, from the global view (positions, which no robot reads), whether
 
-1. **the line forms**: the farthest robot from the nest is at least ``--form`` radio ranges out
+1. **the line forms**: some robot touches the nest (the line's root), the farthest robot from the
+   nest is at least ``--form`` radio ranges out
    (default 1: the pullers stand beyond direct radio reach of the nest, so the structure needs
    relays) and no robot is farther from the nest–pullers axis than ``--thin`` of that reach (a
    line, not a clump or a 2-D mesh round the nest), at ``--most`` of the checkpoints from
@@ -49,6 +50,8 @@ ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = ROOT / "scenarios" / "literal" / "sweeper.yaml"
 FOOD_OUT_OF_REACH = "world.food.distance=4.75"
 TREE = "phases.sweeper.tree.with"
+ANCHOR_MARGIN = 0.01
+"""Metres beyond touching the nest that still count as the line's root (a body's contact jitter)."""
 
 # -- the objective: plain functions of positions, so they can be checked on hand-built series ------
 
@@ -79,10 +82,17 @@ def offset_in_ranges(pos: NDArray[np.float64], tips: NDArray[np.float64], comm_r
     return np.asarray(np.abs(pos[..., 0] * axis[:, None, 1] - pos[..., 1] * axis[:, None, 0]).max(axis=1)) / comm_range
 
 
-def is_line(reach: NDArray[np.float64], offset: NDArray[np.float64], form: float, thin: float) -> NDArray[np.bool_]:
-    """(worlds,): a line stands: it reaches ``form`` radio ranges out, and no robot is farther from
-    its axis than ``thin`` times that reach (a disc or a clump round the nest has offset ~ reach)."""
-    return np.asarray((reach >= form) & (offset <= thin * reach))
+def anchored(pos: NDArray[np.float64], anchor: float) -> NDArray[np.bool_]:
+    """(worlds,): some robot is within ``anchor`` metres of the nest's centre (touches the nest)."""
+    return np.asarray(np.hypot(pos[..., 0], pos[..., 1]).min(axis=-1) <= anchor)
+
+
+def is_line(reach: NDArray[np.float64], offset: NDArray[np.float64], rooted: NDArray[np.bool_], form: float,
+            thin: float) -> NDArray[np.bool_]:
+    """(worlds,): a line stands: rooted at the nest, it reaches ``form`` radio ranges out, and no
+    robot is farther from its axis than ``thin`` times that reach (a disc or a clump round the nest
+    has an offset about its reach; a clump dragged off the nest is not rooted)."""
+    return np.asarray(rooted & (reach >= form) & (offset <= thin * reach))
 
 
 def bearing_step(previous: NDArray[np.float64], now: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -118,8 +128,9 @@ class Judge:
     at more checkpoints than the rules allow, whatever the rest of the run holds.
     """
 
-    def __init__(self, rules: Rules, comm_range: float, start: NDArray[np.float64], pullers: NDArray[np.intp]):
-        self.rules, self.comm_range, self.pullers = rules, comm_range, pullers
+    def __init__(self, rules: Rules, comm_range: float, anchor: float, start: NDArray[np.float64],
+                 pullers: NDArray[np.intp]):
+        self.rules, self.comm_range, self.anchor, self.pullers = rules, comm_range, anchor, pullers
         worlds = start.shape[0]
         self.previous = start[:, pullers].copy()
         self.turned = np.zeros((worlds, len(pullers)))
@@ -144,7 +155,7 @@ class Judge:
         self.offset.append(off)
         if t >= self.rules.settle:
             self.settled += 1
-            self.formed += is_line(far, off, self.rules.form, self.rules.thin)
+            self.formed += is_line(far, off, anchored(pos, self.anchor), self.rules.form, self.rules.thin)
         self.connected += one_component(pos, self.comm_range)
 
     def hopeless(self) -> NDArray[np.bool_]:
@@ -162,10 +173,10 @@ class Judge:
         return {"forms": forms, "connected": connected, "turns": turned, "works": forms & connected & turned}
 
 
-def judge_series(series: Sequence[NDArray[np.float64]], comm_range: float, pullers: Sequence[int],
+def judge_series(series: Sequence[NDArray[np.float64]], comm_range: float, anchor: float, pullers: Sequence[int],
                  rules: Rules) -> dict[str, NDArray[np.bool_]]:
     """Judge a whole series of positions, one (worlds, robots, 2) array a step from step 0."""
-    judge = Judge(rules, comm_range, series[0], np.asarray(pullers, dtype=np.intp))
+    judge = Judge(rules, comm_range, anchor, series[0], np.asarray(pullers, dtype=np.intp))
     for t, pos in enumerate(series[1:], start=1):
         judge.observe(t, pos)
     return judge.verdict()
@@ -195,7 +206,10 @@ def run_point(point: Point, rules: Rules, seeds: Sequence[int], extra: Sequence[
     loaded = load_scenario(SCENARIO, [FOOD_OUT_OF_REACH, *point.overrides(), *extra])
     sim = Simulation(loaded.model, loaded.trees, list(seeds), steps=rules.steps)
     pullers = np.arange(sim.n - loaded.model.swarm.pullers, sim.n)
-    judge = Judge(rules, point.comm_range, sim.pos, pullers)
+    if tuple(loaded.model.world.nest.at) != (0.0, 0.0):
+        raise SystemExit("the objective measures bearings and reach round a nest at the origin")
+    touching = loaded.model.world.nest.radius + loaded.model.swarm.body_radius
+    judge = Judge(rules, point.comm_range, touching + ANCHOR_MARGIN, sim.pos, pullers)
     t = 0
     while t < rules.steps and not sim.done:
         sim.step()
@@ -252,8 +266,8 @@ def main(argv: Sequence[str] | None = None) -> None:
           f"line: reach >= {args.form} range, offset <= {args.thin:.2f} x reach, at {args.most:.0%} of "
           f"checkpoints, turns >= {args.turns}")
     print("| a | b | c | T = base + per hop x hops | range (m) | forms | connected | turns | **works** | "
-          "reach (ranges) | offset (ranges) | turns | puller hears | stopped at |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "line, share | connected, share | reach (ranges) | offset (ranges) | turns | puller hears | stopped at |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     rules = Rules(args.steps, args.every, args.settle, args.form, args.thin, args.most, args.turns)
     seeds = range(args.seed0, args.seed0 + args.seeds)
     for point in grid(args):
@@ -263,9 +277,12 @@ def main(argv: Sequence[str] | None = None) -> None:
         offset = np.median(np.stack(tally.offset), axis=0) if tally.offset else np.zeros(1)
         turned = np.median((tally.turned / (2 * math.pi)).min(axis=1))
         counts = {k: int(v.sum()) for k, v in verdict.items()}
+        line_share = np.median(tally.formed) / max(tally.settled, 1)
+        connected_share = np.median(tally.connected) / max(tally.checkpoints, 1)
         print(f"| {point.a:g} | {point.b:.4g} | {point.c:g} | {point.base:g} + {point.per_hop:g} | "
               f"{point.comm_range:g} | {counts['forms']} | {counts['connected']} | {counts['turns']} | "
-              f"**{counts['works']} of {len(verdict['works'])}** | {np.median(reach):.2f} | "
+              f"**{counts['works']} of {len(verdict['works'])}** | {line_share:.2f} | {connected_share:.2f} | "
+              f"{np.median(reach):.2f} | "
               f"{np.median(offset):.2f} | {turned:.2f} | "
               f"{heard:.1f} | {stopped} |", flush=True)
 

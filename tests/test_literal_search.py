@@ -27,6 +27,7 @@ def _script() -> ModuleType:
 
 LS = _script()
 RANGE = 1.5
+ANCHOR = 0.2
 N = 10
 PULLERS = [N - 2, N - 1]
 RULES = LS.Rules(steps=400, every=20, settle=40)
@@ -51,14 +52,14 @@ def _turning(turns: float):
 
 
 def test_a_line_that_turns_passes() -> None:
-    verdict = LS.judge_series(_series(_turning(1.2)), RANGE, PULLERS, RULES)
+    verdict = LS.judge_series(_series(_turning(1.2)), RANGE, ANCHOR, PULLERS, RULES)
     assert {k: bool(v[0]) for k, v in verdict.items()} == {
         "forms": True, "connected": True, "turns": True, "works": True}
 
 
 def test_a_line_turning_clockwise_or_too_little_does_not_turn() -> None:
     for turns in (-1.2, 0.8):
-        verdict = LS.judge_series(_series(_turning(turns)), RANGE, PULLERS, RULES)
+        verdict = LS.judge_series(_series(_turning(turns)), RANGE, ANCHOR, PULLERS, RULES)
         assert verdict["forms"][0] and verdict["connected"][0]
         assert not verdict["turns"][0] and not verdict["works"][0]
 
@@ -73,22 +74,28 @@ def test_a_clump_at_the_nest_fails_to_form_even_if_its_pullers_circle() -> None:
         pos[PULLERS] = [[0.2 * math.cos(a), 0.2 * math.sin(a)], [0.2 * math.cos(a + 0.3), 0.2 * math.sin(a + 0.3)]]
         return pos
 
-    verdict = LS.judge_series(_series(shape), RANGE, PULLERS, RULES)
+    verdict = LS.judge_series(_series(shape), RANGE, ANCHOR, PULLERS, RULES)
     assert verdict["connected"][0] and verdict["turns"][0]
     assert not verdict["forms"][0] and not verdict["works"][0]
+
+
+def test_a_line_dragged_off_the_nest_is_not_a_line() -> None:
+    adrift = _series(lambda t: _line(2 * math.pi * 1.2 * t / RULES.steps, spacing=0.2) + 1.0)
+    verdict = LS.judge_series(adrift, RANGE, ANCHOR, PULLERS, RULES)
+    assert verdict["connected"][0] and not verdict["forms"][0]
 
 
 def test_a_disc_round_the_nest_is_not_a_line() -> None:
     ring = np.linspace(0, 2 * math.pi, N, endpoint=False)
     disc = np.stack([2.0 * np.cos(ring), 2.0 * np.sin(ring)], axis=-1)  # neighbours 1.24 m apart
-    verdict = LS.judge_series(_series(lambda t: disc), RANGE, PULLERS, RULES)
+    verdict = LS.judge_series(_series(lambda t: disc), RANGE, ANCHOR, PULLERS, RULES)
     assert verdict["connected"][0]
     assert not verdict["forms"][0]
 
 
 def test_a_line_torn_in_two_is_not_connected() -> None:
     torn = _series(lambda t: _line(2 * math.pi * 1.2 * t / RULES.steps, gap_after=4, gap=1.2))
-    verdict = LS.judge_series(torn, RANGE, PULLERS, RULES)
+    verdict = LS.judge_series(torn, RANGE, ANCHOR, PULLERS, RULES)
     assert verdict["forms"][0] and verdict["turns"][0]
     assert not verdict["connected"][0] and not verdict["works"][0]
 
@@ -97,7 +104,7 @@ def test_worlds_of_a_batch_are_judged_apart_and_a_failed_one_is_known_early() ->
     steps = RULES.steps
     good = [_turning(1.2)(t) for t in range(steps + 1)]
     torn = [_line(0.0, gap_after=4, gap=1.2) for _ in range(steps + 1)]
-    judge = LS.Judge(RULES, RANGE, np.stack([good[0], torn[0]]), np.asarray(PULLERS))
+    judge = LS.Judge(RULES, RANGE, ANCHOR, np.stack([good[0], torn[0]]), np.asarray(PULLERS))
     for t in range(1, 5 * RULES.every + 1):
         judge.observe(t, np.stack([good[t], torn[t]]))
     assert judge.hopeless().tolist() == [False, True]
