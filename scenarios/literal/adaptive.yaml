@@ -3,7 +3,8 @@
 # gradient has been 0 for several steps (20; open in the paper) whatever else it knows, no 'sweeping'
 # flood, no walk for robots out of reach of a puller, the walker gradient without a hop cap of its
 # own (the format's default), and a puller gives up when its clock has turned twice. Every switch
-# off: docs/ablation.md.
+# off: docs/ablation.md; the sweeper's open constants keep their shipped values, as no setting
+# searched makes its springs a line (docs/literal-search.md).
 name: literal-adaptive
 description: the adaptive algorithm as the paper writes it (paper 3.3), every addition switched off
 extends: ../include/paper.yaml

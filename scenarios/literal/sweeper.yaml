@@ -3,7 +3,9 @@
 # robots at the nest hold (each holds while it hears at most one other there), a third makes all
 # move on; the pullers' clock turns with T = period_base + period_per_hop x the puller's nest
 # gradient from the first step; the plain beacon rules while a food gradient is heard. Constants the
-# paper leaves open (a, b, c, T, the range) keep their shipped values.
+# paper leaves open (a, b, c, T, the range) keep their shipped values: a search over them, judged only
+# on whether the line forms, stays connected and turns, found none that makes a line of these springs
+# (docs/literal-search.md).
 name: literal-sweeper
 description: the sweeper algorithm as the paper writes it (paper 3.2), every addition switched off
 extends: ../include/paper.yaml
