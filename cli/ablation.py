@@ -4,25 +4,11 @@ addition's paired effect (:mod:`swarmbt.experiments.ablation`)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 
 from rich.table import Table
 
-from swarmbt.experiments.ablation import AblationRow, ablation_rows, variant_of
+from swarmbt.experiments.ablation import AblationRow
 from swarmbt.experiments.regions import Boundary
-from swarmbt.experiments.report import Report
-from swarmbt.experiments.store import ResultsStore
-
-
-def ablation_of(db: Path, report: Report) -> tuple[AblationRow, ...]:
-    """The ablation rows of the database at ``db`` (whose report is ``report``); empty, without
-    reading the runs again, when no scenario is an ablation variant beside a base."""
-    kinds = {v.kind for s in report.series if (v := variant_of(s.label)) is not None}
-    if not kinds & {"minus", "plus", "switches-off"}:
-        return ()
-    with ResultsStore.open(db) as store:
-        rows = [r for r in store.iter_rows() if variant_of(r.scenario) is not None]
-    return ablation_rows(report, rows)
 
 
 def _pct(x: float | None) -> str:

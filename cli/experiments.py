@@ -464,7 +464,9 @@ def report(
         # checked before anything is written: no, or unknown, series is bad input (exit 2)
         columns = choose_series_columns(db, stored["columns"], series_column)
     _exports(db, csv=csv, parquet=parquet, quiet=as_json)
-    from .ablation import ablation_of, ablation_table
+    from swarmbt.experiments.ablation import ablation_of
+
+    from .ablation import ablation_table
 
     ablation = ablation_of(db, result)
     written = _plots(result, plots)

@@ -28,13 +28,16 @@ import math
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from .regions import Boundary
 from .report import Report, Series
-from .store import RunRow
+from .store import ResultsStore, RunRow
 
-__all__ = ["ALGORITHMS", "AblationRow", "Effect", "Variant", "ablation_rows", "paired_effect", "variant_of"]
+__all__ = [
+    "ALGORITHMS", "AblationRow", "Effect", "Variant", "ablation_of", "ablation_rows", "paired_effect", "variant_of",
+]
 
 ALGORITHMS = ("gradient", "sweeper", "adaptive")
 """The algorithms the ablation varies, in table order."""
@@ -178,3 +181,14 @@ def ablation_rows(report: Report, rows: Sequence[RunRow]) -> tuple[AblationRow, 
     out.sort(key=lambda r: (ALGORITHMS.index(r.variant.algorithm), _KIND_ORDER[r.variant.kind],
                             r.variant.addition or ""))
     return tuple(out)
+
+
+def ablation_of(db: Path, report: Report) -> tuple[AblationRow, ...]:
+    """The ablation rows of the database at ``db`` (whose report is ``report``); empty, without
+    reading the runs again, when no scenario is an ablation variant beside a base."""
+    kinds = {v.kind for s in report.series if (v := variant_of(s.label)) is not None}
+    if not kinds & {"minus", "plus", "switches-off"}:
+        return ()
+    with ResultsStore.open(db) as store:
+        rows = [r for r in store.iter_rows() if variant_of(r.scenario) is not None]
+    return ablation_rows(report, rows)
