@@ -686,7 +686,7 @@ def scaling_table(result: Report) -> Table:
     )
     for header, justify in (
         ("algorithm", "left"), ("robots", "right"), ("boundary", "right"), ("95 % interval", "right"),
-        ("distances", "right"),
+        ("distances", "right"), ("basis", "left"),
     ):
         table.add_column(header, justify=justify)  # type: ignore[arg-type]
     last: str | None = None
@@ -700,6 +700,7 @@ def scaling_table(result: Report) -> Table:
             _boundary_end(b.estimate),
             _boundary_end(b.low) if b.low == b.high else f"{_boundary_end(b.low)} to {_boundary_end(b.high)}",
             f"{len(p.distances)}: {p.distances[0]:g}–{p.distances[-1]:g} m",
+            basis_word(b),
         )
         last = p.scenario
     return table
@@ -943,10 +944,11 @@ def comparison_table(c: Comparison) -> Table:
 def boundaries_text(c: Comparison) -> Text:
     b = c.boundaries
     pct = f"{c.report.threshold:.0%}"
+    basis = {k: f", {v}" for k, v in c.region_basis.items()}
     lines = [
-        f"regions found: r1 (every algorithm ≥ {pct}) up to {_metres(b.get('r1'))}; "
-        f"r2 (gradient ≥ {pct}) up to {_metres(b.get('r2'))}; "
-        f"r3 (sweeper ≥ {pct}) up to {_metres(b.get('r3'))}; r4 beyond"
+        f"regions found: r1 (every algorithm ≥ {pct}) up to {_metres(b.get('r1'))}{basis.get('r1', '')}; "
+        f"r2 (gradient ≥ {pct}) up to {_metres(b.get('r2'))}{basis.get('r2', '')}; "
+        f"r3 (sweeper ≥ {pct}) up to {_metres(b.get('r3'))}{basis.get('r3', '')}; r4 beyond"
     ]
     for label, bound in c.intervals.items():
         lines.append(f"  {label}: success falls below one half {boundary_phrase(bound)}")
@@ -958,7 +960,12 @@ def boundary_phrase(bound: Boundary) -> str:
 
     where = _boundary_end(bound.estimate)
     where = where if where.endswith("grid") else f"at {where}"
-    return f"{where} (95 % interval {_boundary_end(bound.low)} to {_boundary_end(bound.high)})"
+    return f"{where} (95 % interval {_boundary_end(bound.low)} to {_boundary_end(bound.high)}); {basis_word(bound)}"
+
+
+def basis_word(bound: Boundary) -> str:
+    """``measured``, or ``calibrated (swarm.comm_range)``: whether the runs used a default chosen for it."""
+    return f"{bound.basis} ({', '.join(bound.calibrated_by)})" if bound.calibrated_by else bound.basis
 
 
 def adaptive_table(c: Comparison) -> Table:

@@ -62,11 +62,15 @@ class Boundary:
     """A region boundary: the estimate and its 95 % interval, in metres.
 
     An infinite value means "before the first grid point" (``-inf``) or "beyond the last" (``inf``).
+    ``basis`` says whether the runs it comes from used a default chosen with it in view
+    (``calibrated``, the keys in ``calibrated_by``) or not (``measured``): :mod:`.calibrated`.
     """
 
     estimate: float
     low: float
     high: float
+    basis: str = "measured"
+    calibrated_by: tuple[str, ...] = ()
 
     @staticmethod
     def _json(x: float) -> float | str:
@@ -76,8 +80,9 @@ class Boundary:
             return "before"
         return round(x, 4)
 
-    def to_json(self) -> dict[str, float | str]:
-        return {"estimate": self._json(self.estimate), "low": self._json(self.low), "high": self._json(self.high)}
+    def to_json(self) -> dict[str, float | str | list[str]]:
+        return {"estimate": self._json(self.estimate), "low": self._json(self.low), "high": self._json(self.high),
+                "basis": self.basis, "calibrated_by": list(self.calibrated_by)}
 
 
 def boundary(

@@ -59,6 +59,7 @@ from typing import Any
 
 from swarmbt.errors import ResultsError
 
+from .calibrated import labelled
 from .regions import Boundary, area_weights, boundary
 from .robustness import robustness
 from .scaling import ScalingPoint, scaling
@@ -622,7 +623,7 @@ def build_report(
         ds = [d for d, _ in per_distance]
         found_runs = [(st.found, st.runs) for _, st in per_distance]
         bound = (
-            boundary(ds, [f for f, _ in found_runs], [n for _, n in found_runs], level=threshold)
+            labelled(boundary(ds, [f for f, _ in found_runs], [n for _, n in found_runs], level=threshold), members)
             if ds and all(n > 0 for _, n in found_runs)
             else None
         )

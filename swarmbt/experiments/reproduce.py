@@ -27,8 +27,9 @@ from typing import Any
 
 from swarmbt.errors import ScenarioError, SwarmBTError, did_you_mean
 
+from .calibrated import CALIBRATED_BASIS, MEASURED_BASIS
 from .regions import Boundary
-from .report import DISTANCE_KEY, Report, Stats
+from .report import DISTANCE_KEY, Report, Series, Stats
 from .sweepfile import Sweep, load_sweep
 
 __all__ = [
@@ -40,6 +41,7 @@ __all__ = [
     "experiment",
     "experiment_sweep",
     "placement_edge",
+    "region_basis",
     "sweep_path",
 ]
 
@@ -230,6 +232,9 @@ class Comparison:
     adaptive: tuple[PhaseRow, ...]
     intervals: dict[str, Boundary] = field(default_factory=dict)
     """Algorithm label -> where its success falls below one half, with a 95 % interval."""
+    region_basis: dict[str, str] = field(default_factory=dict)
+    """``r1``-``r3`` -> ``measured`` or ``calibrated`` (:mod:`.calibrated`): r2 as the gradient's
+    boundary, r3 as the sweeper's, r1 calibrated when either is."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -238,6 +243,7 @@ class Comparison:
             "table": [r.to_json() for r in self.table],
             "boundaries": self.boundaries,
             "boundary_intervals": {k: b.to_json() for k, b in self.intervals.items()},
+            "region_basis": dict(self.region_basis),
             "adaptive_phases": [r.to_json() for r in self.adaptive],
             "report": self.report.to_json(),
         }
@@ -306,4 +312,16 @@ def compare(exp: Experiment, report: Report) -> Comparison:
                 )
             )
     intervals = {s.label: s.boundary for s in report.series if s.boundary is not None}
-    return Comparison(exp, report, tuple(rows), boundaries, tuple(phases), intervals)
+    return Comparison(exp, report, tuple(rows), boundaries, tuple(phases), intervals,
+                      region_basis(gradient, sweeper))
+
+
+def region_basis(gradient: Series | None, sweeper: Series | None) -> dict[str, str]:
+    """Whether each region's edge rests on a default chosen for it: r2 on the gradient's boundary,
+    r3 on the sweeper's, r1 (where every algorithm works) on both."""
+    def basis(s: Series | None) -> str:
+        return s.boundary.basis if s is not None and s.boundary is not None else MEASURED_BASIS
+
+    r2, r3 = basis(gradient), basis(sweeper)
+    r1 = CALIBRATED_BASIS if CALIBRATED_BASIS in (r2, r3) else MEASURED_BASIS
+    return {"r1": r1, "r2": r2, "r3": r3}

@@ -22,6 +22,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from .calibrated import labelled
 from .regions import LEVEL, Boundary, boundary
 from .store import DISTANCE_KEY, ROBOTS_KEY, RunRow
 
@@ -49,6 +50,7 @@ class ScalingPoint:
             "boundary": b["estimate"],
             "low": b["low"],
             "high": b["high"],
+            "basis": b["basis"],
             "distances": list(self.distances),
         }
 
@@ -91,5 +93,6 @@ def scaling(rows: Iterable[RunRow], *, level: float = LEVEL) -> tuple[ScalingPoi
             ds = sorted(by_d)
             runs = tuple(len(by_d[d]) for d in ds)
             found = tuple(sum(1 for r in by_d[d] if r.found) for d in ds)
-            out.append(ScalingPoint(scenario, n, tuple(ds), runs, found, boundary(ds, found, runs, level=level)))
+            bound = labelled(boundary(ds, found, runs, level=level), groups[(scenario, n)])
+            out.append(ScalingPoint(scenario, n, tuple(ds), runs, found, bound))
     return tuple(out)

@@ -47,7 +47,8 @@ def test_boundary_is_the_same_on_every_call_and_certain_for_certain_curves() -> 
 
 def test_boundary_json_names_the_open_ends() -> None:
     never = boundary([1.0, 2.0], [20, 20], [20, 20])
-    assert never.to_json() == {"estimate": "beyond", "low": "beyond", "high": "beyond"}
+    assert never.to_json() == {"estimate": "beyond", "low": "beyond", "high": "beyond", "basis": "measured",
+                               "calibrated_by": []}
     none = boundary([1.0, 2.0], [0, 0], [20, 20])
     assert none.to_json()["estimate"] == "before"
 

@@ -102,7 +102,8 @@ def test_reproduce_prints_the_whole_world_both_ways_and_boundary_intervals(
         min(c.loaded.model.world.arena_radius - c.loaded.model.world.food.radius
             for c in repro.load_sweep(TINY).cells)
     )
-    assert set(doc["boundary_intervals"]["random_walk"]) == {"estimate", "low", "high"}
+    assert set(doc["boundary_intervals"]["random_walk"]) == {"estimate", "low", "high", "basis", "calibrated_by"}
+    assert set(doc["region_basis"]) == {"r1", "r2", "r3"}
     text = invoke(*args).stdout
     assert "uniform in distance" in text and "uniform over the area" in text
     assert "random_walk: success falls below one half" in text and "95 % interval" in text

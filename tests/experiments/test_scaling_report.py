@@ -81,7 +81,8 @@ def test_each_algorithm_gets_a_boundary_per_swarm_size() -> None:
     # the interval is the regions module's bootstrap of the same curve
     for (scenario, robots), found in {("gradient", 20): GRADIENT_20, ("sweeper", 80): SWEEPER_80}.items():
         p = by[(scenario, robots)]
-        assert p.boundary == boundary(list(found), list(found.values()), [4] * len(found))
+        plain = boundary(list(found), list(found.values()), [4] * len(found))
+        assert (p.boundary.estimate, p.boundary.low, p.boundary.high) == (plain.estimate, plain.low, plain.high)
         assert p.boundary.low <= p.boundary.estimate <= p.boundary.high
 
 
@@ -107,7 +108,7 @@ def test_report_prints_the_table_and_the_json(tmp_path: Path) -> None:
     doc = json.loads(invoke("report", str(db), "--json").stdout)
     entries = {(e["scenario"], e["robots"]): e for e in doc["scaling"]}
     assert len(doc["scaling"]) == 6 and set(doc["scaling"][0]) == {
-        "scenario", "robots", "boundary", "low", "high", "distances",
+        "scenario", "robots", "boundary", "low", "high", "basis", "distances",
     }
     g20 = entries[("gradient", 20)]
     assert g20["boundary"] == pytest.approx(1.0 + 0.5 / 0.75, abs=1e-4)
