@@ -465,6 +465,8 @@ def report(
         columns = choose_series_columns(db, stored["columns"], series_column)
     _exports(db, csv=csv, parquet=parquet, quiet=as_json)
     written = _plots(result, plots)
+    if plots is not None:
+        written += _sensitivity_plots(db, plots)
     if series and plots is not None:
         from swarmbt.experiments.seriesplot import write_series_figures
 
@@ -519,6 +521,16 @@ def _plots(result: Report, folder: Path | None) -> list[Path]:
     from swarmbt.experiments.figures import write_figures
 
     return write_figures(result, folder)
+
+
+def _sensitivity_plots(db: Path, folder: Path) -> list[Path]:
+    """The sensitivity study's figures the database's runs hold (docs/sensitivity.md); none for others."""
+    from swarmbt.experiments.sensitivity_figures import write_sensitivity_figures
+    from swarmbt.experiments.store import ResultsStore
+
+    with ResultsStore.open(db) as store:
+        rows = list(store.iter_rows())
+    return write_sensitivity_figures(rows, folder)
 
 
 def print_report(result: Report) -> None:
