@@ -27,7 +27,7 @@ from swarmbt.experiments.sensitivity import (
 )
 from swarmbt.experiments.store import ResultsStore, RunRow
 
-TABLE_CAPS = (2000, 5000, 10000, 17000, 20000, 30000)
+TABLE_CAPS = (2000, 5000, 8000, 9000, 10000, 13000, 17000, 30000)
 
 
 def _rows(db: Path) -> list[RunRow]:

@@ -40,7 +40,8 @@ __all__ = [
 
 ARENA_KEY = "world.arena_radius"
 RANGE_KEY = "swarm.comm_range"
-CAPS: tuple[int, ...] = (2000, 3000, 4000, 5000, 7500, 10000, 12500, 15000, 17000, 20000, 25000, 30000)
+CAPS: tuple[int, ...] = (2000, 3000, 4000, 5000, 6000, 7000, 8000, 9000, 10000, 11000, 12000, 13000, 15000, 17000,
+                         20000, 25000, 30000)
 """The caps success is read at (those no larger than the runs' own cap)."""
 CONSTANTS: dict[str, tuple[tuple[str, ...], float]] = {
     "a": (("phases.sweeper.tree.with.spring_a",), 3.75),
