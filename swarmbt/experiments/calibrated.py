@@ -76,7 +76,8 @@ CALIBRATED: tuple[CalibratedDefault, ...] = (
         doc="docs/history.md#2026-12-17-the-radio-range-moves-the-gradients-reach",
     ),
 )
-"""Every default chosen with an outcome in view; docs/calibration.md tags the same rows ``outcome``."""
+"""Every default chosen with a boundary in view; docs/calibration.md and docs/calibration-sweeper.md tag
+the same rows ``[outcome: ...]``, with the other defaults chosen for an outcome."""
 
 
 def _lookup(doc: Any, key: str) -> Any:
