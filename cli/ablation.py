@@ -26,7 +26,7 @@ def _end(x: float) -> str:
 def _boundary(b: Boundary | None) -> str:
     if b is None:
         return "—"
-    return f"{_end(b.estimate)} ({_end(b.low)}–{_end(b.high)})"
+    return f"{_end(b.estimate)} ({_end(b.low)}–{_end(b.high)}), {b.basis}"
 
 
 def _variant(row: AblationRow) -> str:

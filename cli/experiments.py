@@ -474,6 +474,8 @@ def report(
         from swarmbt.experiments.ablation_figures import write_ablation_figure
 
         written.append(write_ablation_figure(ablation, plots))
+    if plots is not None:
+        written += _sensitivity_plots(db, plots)
     if series and plots is not None:
         from swarmbt.experiments.seriesplot import write_series_figures
 
@@ -531,6 +533,16 @@ def _plots(result: Report, folder: Path | None) -> list[Path]:
     from swarmbt.experiments.figures import write_figures
 
     return write_figures(result, folder)
+
+
+def _sensitivity_plots(db: Path, folder: Path) -> list[Path]:
+    """The sensitivity study's figures the database's runs hold (docs/sensitivity.md); none for others."""
+    from swarmbt.experiments.sensitivity_figures import write_sensitivity_figures
+    from swarmbt.experiments.store import ResultsStore
+
+    with ResultsStore.open(db) as store:
+        rows = list(store.iter_rows())
+    return write_sensitivity_figures(rows, folder)
 
 
 def print_report(result: Report) -> None:
@@ -698,7 +710,7 @@ def scaling_table(result: Report) -> Table:
     )
     for header, justify in (
         ("algorithm", "left"), ("robots", "right"), ("boundary", "right"), ("95 % interval", "right"),
-        ("distances", "right"),
+        ("distances", "right"), ("basis", "left"),
     ):
         table.add_column(header, justify=justify)  # type: ignore[arg-type]
     last: str | None = None
@@ -712,6 +724,7 @@ def scaling_table(result: Report) -> Table:
             _boundary_end(b.estimate),
             _boundary_end(b.low) if b.low == b.high else f"{_boundary_end(b.low)} to {_boundary_end(b.high)}",
             f"{len(p.distances)}: {p.distances[0]:g}–{p.distances[-1]:g} m",
+            basis_word(b),
         )
         last = p.scenario
     return table
@@ -955,10 +968,11 @@ def comparison_table(c: Comparison) -> Table:
 def boundaries_text(c: Comparison) -> Text:
     b = c.boundaries
     pct = f"{c.report.threshold:.0%}"
+    basis = {k: f", {v}" for k, v in c.region_basis.items()}
     lines = [
-        f"regions found: r1 (every algorithm ≥ {pct}) up to {_metres(b.get('r1'))}; "
-        f"r2 (gradient ≥ {pct}) up to {_metres(b.get('r2'))}; "
-        f"r3 (sweeper ≥ {pct}) up to {_metres(b.get('r3'))}; r4 beyond"
+        f"regions found: r1 (every algorithm ≥ {pct}) up to {_metres(b.get('r1'))}{basis.get('r1', '')}; "
+        f"r2 (gradient ≥ {pct}) up to {_metres(b.get('r2'))}{basis.get('r2', '')}; "
+        f"r3 (sweeper ≥ {pct}) up to {_metres(b.get('r3'))}{basis.get('r3', '')}; r4 beyond"
     ]
     for label, bound in c.intervals.items():
         lines.append(f"  {label}: success falls below one half {boundary_phrase(bound)}")
@@ -970,7 +984,12 @@ def boundary_phrase(bound: Boundary) -> str:
 
     where = _boundary_end(bound.estimate)
     where = where if where.endswith("grid") else f"at {where}"
-    return f"{where} (95 % interval {_boundary_end(bound.low)} to {_boundary_end(bound.high)})"
+    return f"{where} (95 % interval {_boundary_end(bound.low)} to {_boundary_end(bound.high)}); {basis_word(bound)}"
+
+
+def basis_word(bound: Boundary) -> str:
+    """``measured``, or ``calibrated (swarm.comm_range)``: whether the runs used a default chosen for it."""
+    return f"{bound.basis} ({', '.join(bound.calibrated_by)})" if bound.calibrated_by else bound.basis
 
 
 def adaptive_table(c: Comparison) -> Table:
