@@ -132,6 +132,17 @@ def _constant_figure(
     return _save(fig, path, dpi)
 
 
+def _varies_arena(rows: Sequence[RunRow]) -> bool:
+    """Whether some scenario ran in several arenas at one swarm size (the cap-and-arena study; the
+    scaling study grows the arena with the swarm, which is not this)."""
+    arenas: dict[tuple[str, str], set[str]] = {}
+    for r in rows:
+        if "world.arena_radius" in r.grid:
+            key = (r.scenario, repr(r.grid.get("swarm.robots")))
+            arenas.setdefault(key, set()).add(repr(r.grid["world.arena_radius"]))
+    return any(len(v) > 1 for v in arenas.values())
+
+
 def write_sensitivity_figures(rows: Iterable[RunRow], out_dir: str | Path, *, dpi: int = 100) -> list[Path]:
     """Write into ``out_dir`` (created if missing) each figure the runs hold; return the paths written.
 
@@ -143,7 +154,7 @@ def write_sensitivity_figures(rows: Iterable[RunRow], out_dir: str | Path, *, dp
         return written
     Figure, Canvas = _matplotlib()
     folder = plot_folder(out_dir)
-    if any("world.arena_radius" in r.grid for r in members):
+    if _varies_arena(members):
         written.append(_cap_figure(success_by_cap(members), folder / CAP_FIGURE, Figure, Canvas, dpi))
     along = boundaries_along(members, RANGE_KEY)
     if len({p.value for p in along}) > 1:
