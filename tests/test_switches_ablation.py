@@ -168,3 +168,18 @@ def test_a_scenario_key_switch_changes_the_world_the_same_way_in_both_executors(
     bound = unset if binding == off else _digests(_load(SCENARIOS / "adaptive.yaml", *base, f"{key}={binding}"), 1, 150)
     assert on[0] == on[1] and unset[0] == unset[1] and bound[0] == bound[1]
     assert bound[0] != on[0]
+
+
+def test_with_give_up_by_line_off_a_puller_gives_up_on_its_clock_even_where_it_cannot_track_the_line() -> None:
+    """A nest gradient of one hop: the pullers on the start cluster's rim know no hop count, so
+    ``track_line`` fails for them, while their clocks turn from the first step (as in the literal set);
+    the paper's give-up, counted on the clock, must not wait for the line to be tracked."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        loaded = load_scenario_text(SWEEPER_PHASE, filename="s.yaml", base_dir=SCENARIOS,
+                                    overrides=("phases.sweeper.tree.with.give_up_by_line=false",
+                                               "phases.sweeper.tree.with.clock_waits_for_nest=false",
+                                               "signals.nest_gradient.gradient.max_hops=1"))
+    for executor in ("batched", "py_trees"):
+        result = run_seeds(loaded.model, loaded.trees, [1], executor=executor, steps=60)[0]
+        assert [(s["from"], s["to"]) for s in result.switches or []] == [("sweeper", "random_walk")], executor

@@ -47,7 +47,8 @@ root:
         - label: "puller: the line swept twice without food -> give up"
           sequence:
             - is_puller
-            - track_line: nest_gradient
+            - label: "a puller counting the line's turns tracks it (off: the clock counts, tracked or not)"
+              selector: [{inverter: {enabled: $give_up_by_line}}, {track_line: nest_gradient}]
             - selector:
                 - sequence: [{enabled: $give_up_by_line}, {line_turns_at_least: $give_up_turns}]
                 - sequence: [{inverter: {enabled: $give_up_by_line}}, {clock_turns_at_least: $give_up_turns}]
