@@ -15,7 +15,10 @@ import datetime
 import json
 from pathlib import Path
 
+from rich.console import Console
+
 from swarmbt.bench import run_all
+from swarmbt.cli.bench import summary_table
 
 RESULTS = Path(__file__).resolve().parent / "results"
 
@@ -40,9 +43,7 @@ def main() -> None:
     path = result_path(args.out, datetime.date.today())
     path.write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
     print(f"wrote {path}")
-    print(f"executor_speedup_1x20   = {doc['executor_speedup_1x20']:.1f}x   (target >= 15x)")
-    print(f"executor_speedup_100x20 = {doc['executor_speedup_100x20']:.1f}x   (target >= 200x)")
-    print(f"world_step_ratio_100x20 = {doc['world_step_ratio_100x20']:.2f}    (target <= 2)")
+    Console().print(summary_table(doc))
 
 
 if __name__ == "__main__":

@@ -154,7 +154,9 @@ def _scale_table(doc: dict[str, Any]) -> Table:
     return table
 
 
-def _summary(doc: dict[str, Any]) -> Table:
+def summary_table(doc: dict[str, Any]) -> Table:
+    """The contract figures of a ``bench --json`` document beside their targets (also printed by
+    ``benchmarks/run_bench.py``)."""
     table = Table(title="contract figures", show_header=True)
     table.add_column("key", style="bold")
     table.add_column("measured", justify="right")
@@ -241,4 +243,4 @@ def bench(
     console.print(_executor_table(doc))
     console.print(_world_table(doc))
     console.print(_scale_table(doc))
-    console.print(_summary(doc))
+    console.print(summary_table(doc))
