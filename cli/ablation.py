@@ -45,7 +45,7 @@ def ablation_table(rows: Sequence[AblationRow]) -> Table:
     for header, justify in (
         ("algorithm", "left"), ("variant", "left"), ("runs", "right"), ("r1–r3", "right"),
         ("whole (distance)", "right"), ("whole (area)", "right"), ("time found", "right"),
-        ("boundary (m, 95 %)", "right"), ("effect on whole, 95 %", "right"),
+        ("boundary (m, 95 %)", "right"), ("effect on whole, 95 %", "right"), ("effect on time", "right"),
         ("latency median", "right"), ("never contacted", "right"),
     ):
         table.add_column(header, justify=justify)  # type: ignore[arg-type]
@@ -59,11 +59,14 @@ def ablation_table(rows: Sequence[AblationRow]) -> Table:
             r.variant.algorithm, _variant(r), str(s.whole.runs), _pct(s.near.success_rate),
             _pct(s.whole.success_rate), _pct(s.whole_area.success_rate if s.whole_area is not None else None),
             time, _boundary(r.boundary), effect,
+            "—" if e is None or e.time_mean is None else f"{e.time_mean:+.0f}",
             "—" if r.latency_median is None else f"{r.latency_median:g}",
             "—" if r.unreached_worlds is None else f"{r.unreached_worlds}/{r.switch_worlds}",
         )
     table.caption = ("effect: paired difference in whole-world success (points) against the base, world by world "
-                     "(shipped − X against shipped, literal + X against literal); latency: the gradient → sweeper "
+                     "(shipped − X against shipped, literal + X against literal); effect on time: mean difference "
+                     "of the step food was found, over the worlds both found it in (negative: sooner); "
+                     "latency: the gradient → sweeper "
                      "switch's median over worlds of the slowest robot's contact latency (steps); never contacted: "
                      "worlds with robots no radio path to a switched robot ever reached, of the worlds that switched")
     return table

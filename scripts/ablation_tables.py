@@ -38,8 +38,8 @@ def _name(r: AblationRow) -> str:
 
 def table(rows: list[AblationRow], algorithm: str) -> list[str]:
     synchrony = algorithm == "adaptive"
-    head = "| variant | r1–r3 | whole | area | time found | boundary (m) | effect on whole |"
-    rule = "|---|---|---|---|---|---|---|"
+    head = "| variant | r1–r3 | whole | area | time found | boundary (m) | effect on whole | effect on time |"
+    rule = "|---|---|---|---|---|---|---|---|"
     if synchrony:
         head += " latency | never contacted |"
         rule += "---|---|"
@@ -50,9 +50,10 @@ def table(rows: list[AblationRow], algorithm: str) -> list[str]:
         s, e = r.series, r.effect
         time = "—" if s.whole.time_found_mean is None else f"{s.whole.time_found_mean:.0f}"
         effect = "—" if e is None else f"{100 * e.mean:+.0f} ({100 * e.low:+.0f} to {100 * e.high:+.0f})"
+        sooner = "—" if e is None or e.time_mean is None else f"{e.time_mean:+.0f}"
         line = (f"| {_name(r)} | {_pct(s.near.success_rate)} | {_pct(s.whole.success_rate)} | "
                 f"{_pct(s.whole_area.success_rate if s.whole_area is not None else None)} | {time} | "
-                f"{_boundary(r.boundary)} | {effect} |")
+                f"{_boundary(r.boundary)} | {effect} | {sooner} |")
         if synchrony:
             latency = "—" if r.latency_median is None else f"{r.latency_median:g}"
             never = "—" if r.unreached_worlds is None else f"{r.unreached_worlds}/{r.switch_worlds}"

@@ -14,8 +14,9 @@ variant and its base are compared world by world: for each (food distance, seed)
 difference of the two outcomes (found or not, 1 or 0). The effect of an addition is the mean of
 those differences over every shared world -- uniform in distance, like the "whole world" column --
 with a 95 % interval from their standard error (normal approximation, clipped to [-1, 1]; ``n`` is
-the shared worlds, 40 a distance in the sweep). A positive effect of ``minus-X`` means the shipped model does
-*better* without ``X``.
+the shared worlds, 40 a distance in the sweep); and, over the shared worlds where both found the
+food, the mean difference of the step it was found (negative: the variant finds it sooner). A
+positive effect of ``minus-X`` means the shipped model does *better* without ``X``.
 
 The synchrony columns are the gradient → sweeper switch's, the one the adaptive colony makes on its
 own evidence (:class:`~swarmbt.experiments.report.SwitchSynchrony`): the median of the worlds'
@@ -93,25 +94,33 @@ class Effect:
     low: float
     high: float
     worlds: int
+    time_mean: float | None = None
+    """Mean of ``time_found(variant) - time_found(base)`` over the shared worlds where both found the
+    food (``None`` where none did): how much sooner or later the variant finds it."""
+    time_worlds: int = 0
 
     def to_json(self) -> dict[str, Any]:
         return {"mean": round(self.mean, 4), "low": round(self.low, 4), "high": round(self.high, 4),
-                "worlds": self.worlds}
+                "worlds": self.worlds,
+                "time_mean": None if self.time_mean is None else round(self.time_mean, 1),
+                "time_worlds": self.time_worlds}
 
 
 def paired_effect(variant: Iterable[RunRow], base: Iterable[RunRow]) -> Effect | None:
     """The mean and 95 % interval of ``found(variant) - found(base)`` over the (distance, seed)
     worlds in both; ``None`` if they share none."""
-    found_base = {(round(r.food_distance, 9), r.seed): int(r.found) for r in base}
-    diffs = [int(r.found) - found_base[k] for r in variant
-             if (k := (round(r.food_distance, 9), r.seed)) in found_base]
-    n = len(diffs)
+    by_world = {(round(r.food_distance, 9), r.seed): r for r in base}
+    pairs = [(r, by_world[k]) for r in variant if (k := (round(r.food_distance, 9), r.seed)) in by_world]
+    n = len(pairs)
     if n == 0:
         return None
+    diffs = [int(v.found) - int(b.found) for v, b in pairs]
     mean = sum(diffs) / n
     sd = math.sqrt(sum((d - mean) ** 2 for d in diffs) / (n - 1)) if n > 1 else 0.0
     half = 1.96 * sd / math.sqrt(n)
-    return Effect(mean, max(-1.0, mean - half), min(1.0, mean + half), n)
+    times = [v.time_found - b.time_found for v, b in pairs if v.time_found is not None and b.time_found is not None]
+    time_mean = sum(times) / len(times) if times else None
+    return Effect(mean, max(-1.0, mean - half), min(1.0, mean + half), n, time_mean, len(times))
 
 
 @dataclass(frozen=True)

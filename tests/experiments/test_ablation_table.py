@@ -4,6 +4,7 @@ computed world by world against its base, and `swarmbt report` printing it, its 
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -49,6 +50,10 @@ def test_the_effect_is_paired_world_by_world() -> None:
     assert effect is not None and effect.worlds == 4
     assert effect.mean == pytest.approx(-0.25)  # differences 0, -1, +1, -1
     assert effect.low < effect.mean < effect.high
+    # time: over the worlds both found it in (seeds 0 and 3 here: seed 3's variant did not), 0 steps
+    assert effect.time_worlds == 1 and effect.time_mean == 0.0
+    sooner = paired_effect([replace(r, time_found=50) for r in base if r.found], base)
+    assert sooner is not None and sooner.time_worlds == 3 and sooner.time_mean == pytest.approx(-50 - 4 / 3)
     # the same worlds at another distance are other worlds
     assert paired_effect(runs("adaptive-minus-x", {0: True}, distance=2.0), base) is None
 
@@ -86,4 +91,4 @@ def test_report_prints_the_table_its_json_and_the_figure(tmp_path: Path) -> None
     assert by_name["sweeper-minus-relative_springs"]["base"] == "sweeper"
     assert (tmp_path / "img" / "ablation.png").stat().st_size > 1000
     shown = invoke("report", str(db))
-    assert shown.exit_code == 0 and "shipped − relative_springs" in shown.output
+    assert shown.exit_code == 0 and "ablation: every variant" in shown.output and "relative_spr" in shown.output
