@@ -167,3 +167,11 @@ def test_the_figures_are_written_for_the_runs_that_hold_them(tmp_path: Path) -> 
     assert sorted(p.name for p in written) == sorted([CAP_FIGURE, RANGE_FIGURE, CONSTANT_FIGURE])
     assert all(p.stat().st_size > 500 for p in written)
     assert write_sensitivity_figures([], tmp_path / "none") == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["cap-arena", "range", "sweeper-constants"])
+def test_every_sensitivity_sweep_loads_and_expands_to_its_documented_size(name: str) -> None:
+    """docs/sensitivity.md gives the sweeps as 320, 1600 and 1200 runs."""
+    sweep = load_sweep(SCENARIOS / "sensitivity" / f"{name}.yaml")
+    assert sweep.runs == {"cap-arena": 320, "range": 1600, "sweeper-constants": 1200}[name]
