@@ -23,7 +23,8 @@ def _end(x: float) -> str:
     return f"{x:.2f}"
 
 
-def _boundary(b: Boundary | None) -> str:
+def boundary_text(b: Boundary | None) -> str:
+    """``3.37 (3.36–3.37), calibrated``: a boundary, its 95 % interval and its label, short."""
     if b is None:
         return "—"
     return f"{_end(b.estimate)} ({_end(b.low)}–{_end(b.high)}), {b.basis}"
@@ -58,7 +59,7 @@ def ablation_table(rows: Sequence[AblationRow]) -> Table:
         table.add_row(
             r.variant.algorithm, _variant(r), str(s.whole.runs), _pct(s.near.success_rate),
             _pct(s.whole.success_rate), _pct(s.whole_area.success_rate if s.whole_area is not None else None),
-            time, _boundary(r.boundary), effect,
+            time, boundary_text(r.boundary), effect,
             "—" if e is None or e.time_mean is None else f"{e.time_mean:+.0f}",
             "—" if r.latency_median is None else f"{r.latency_median:g}",
             "—" if r.unreached_worlds is None else f"{r.unreached_worlds}/{r.switch_worlds}",

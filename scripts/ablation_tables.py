@@ -14,21 +14,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from swarmbt.cli.ablation import boundary_text
 from swarmbt.experiments.ablation import ALGORITHMS, AblationRow, ablation_of
-from swarmbt.experiments.regions import Boundary
 from swarmbt.experiments.report import load_report
 
 
 def _pct(x: float | None) -> str:
     return "—" if x is None else f"{100 * x:.0f} %"
-
-
-def _end(x: float) -> str:
-    return "beyond" if x == float("inf") else "before" if x == float("-inf") else f"{x:.2f}"
-
-
-def _boundary(b: Boundary | None) -> str:
-    return "—" if b is None else f"{_end(b.estimate)} ({_end(b.low)}–{_end(b.high)})"
 
 
 def _name(r: AblationRow) -> str:
@@ -53,7 +45,7 @@ def table(rows: list[AblationRow], algorithm: str) -> list[str]:
         sooner = "—" if e is None or e.time_mean is None else f"{e.time_mean:+.0f}"
         line = (f"| {_name(r)} | {_pct(s.near.success_rate)} | {_pct(s.whole.success_rate)} | "
                 f"{_pct(s.whole_area.success_rate if s.whole_area is not None else None)} | {time} | "
-                f"{_boundary(r.boundary)} | {effect} | {sooner} |")
+                f"{boundary_text(r.boundary)} | {effect} | {sooner} |")
         if synchrony:
             latency = "—" if r.latency_median is None else f"{r.latency_median:g}"
             never = "—" if r.unreached_worlds is None else f"{r.unreached_worlds}/{r.switch_worlds}"

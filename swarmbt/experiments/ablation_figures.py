@@ -14,6 +14,7 @@ from pathlib import Path
 from swarmbt.errors import ResultsError
 
 from .ablation import ALGORITHMS, AblationRow
+from .figure_files import save_figure
 
 __all__ = ["write_ablation_figure"]
 
@@ -57,8 +58,4 @@ def write_ablation_figure(rows: Sequence[AblationRow], out_dir: str | Path, *, d
         ax.legend(fontsize=6, loc="lower right")
     axes[-1, 0].set_xlabel("paired effect on whole-world success (points, 95 % interval)", fontsize=8)
     path = plot_folder(out_dir) / "ablation.png"
-    try:
-        fig.savefig(path, dpi=dpi)
-    except OSError as e:
-        raise ResultsError(f"cannot write {path}: {e.strerror or e}") from e
-    return path
+    return save_figure(fig, path, dpi)

@@ -19,6 +19,7 @@ from typing import Any
 
 from swarmbt.errors import MissingExtraError, ResultsError
 
+from .figure_files import save_figure
 from .report import Report, Stats
 from .scaling_figures import write_scaling_figure
 
@@ -110,11 +111,7 @@ def write_figures(report: Report, out_dir: str | Path, *, dpi: int = 120) -> lis
         if handles and len(handles) <= MAX_LEGEND:
             ax.legend(fontsize="small")
         path = folder / f"{stem}.png"
-        try:
-            fig.savefig(path, dpi=dpi)
-        except OSError as exc:
-            raise ResultsError(f"{path}: cannot write: {exc.strerror or exc}") from None
-        written.append(path)
+        written.append(save_figure(fig, path, dpi))
     if report.robustness:
         from .robustness_figures import write_robustness_figures
 

@@ -16,8 +16,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from swarmbt.errors import ResultsError
-
+from .figure_files import save_figure
 from .robustness import STUDY_MODES, Point
 
 MetricOf = Callable[[Point], tuple[float | None, float | None]]
@@ -34,14 +33,6 @@ TITLES = {
     "sensors": "sensor failure",
     "message_loss": "message loss (share of messages)",
 }
-
-
-def _save(fig: Any, path: Path, dpi: int) -> Path:
-    try:
-        fig.savefig(path, dpi=dpi)
-    except OSError as exc:
-        raise ResultsError(f"{path}: cannot write: {exc.strerror or exc}") from None
-    return path
 
 
 def _line(ax: Any, points: Sequence[Point], metric: MetricOf, label: str) -> bool:
@@ -88,7 +79,7 @@ def write_robustness_figures(
         handles, labels = axes[0].get_legend_handles_labels()
         if handles:
             axes[0].legend(handles, labels, fontsize="small")
-        written.append(_save(fig, folder / f"robustness_{stem}.png", dpi))
+        written.append(save_figure(fig, folder / f"robustness_{stem}.png", dpi))
     sized = [p for p in points if p.mode in ("motor", "none") and p.robots is not None]
     if sized:
         motor = [p for p in points if p.mode == "motor"]
@@ -111,5 +102,5 @@ def write_robustness_figures(
             ax.grid(True, alpha=0.3)
         axes[0].set_ylabel("success rate")
         axes[0].legend(fontsize="small")
-        written.append(_save(fig, folder / "robustness_swarm_size.png", dpi))
+        written.append(save_figure(fig, folder / "robustness_swarm_size.png", dpi))
     return written

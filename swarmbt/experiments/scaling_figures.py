@@ -19,8 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from swarmbt.errors import ResultsError
-
+from .figure_files import save_figure
 from .scaling import ScalingPoint
 
 __all__ = ["FIGURE", "write_scaling_figure"]
@@ -93,8 +92,4 @@ def write_scaling_figure(
             transform=ax.transAxes, va="top", ha="left", fontsize="x-small", color="0.3")
     ax.legend(fontsize="small", loc="lower right")
     path = folder / FIGURE
-    try:
-        fig.savefig(path, dpi=dpi)
-    except OSError as exc:
-        raise ResultsError(f"{path}: cannot write: {exc.strerror or exc}") from None
-    return [path]
+    return [save_figure(fig, path, dpi)]

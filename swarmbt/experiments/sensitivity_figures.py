@@ -22,9 +22,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from swarmbt.errors import ResultsError
-
 from .calibrated import CALIBRATED_BASIS
+from .figure_files import save_figure
 from .figures import _matplotlib, plot_folder
 from .sensitivity import RANGE_KEY, CapCurve, SettingBoundary, boundaries_along, constant_factors, success_by_cap
 from .store import RunRow
@@ -34,14 +33,6 @@ __all__ = ["CAP_FIGURE", "CONSTANT_FIGURE", "RANGE_FIGURE", "write_sensitivity_f
 CAP_FIGURE = "success_by_cap.png"
 RANGE_FIGURE = "boundary_by_range.png"
 CONSTANT_FIGURE = "boundary_by_constant.png"
-
-
-def _save(fig: Any, path: Path, dpi: int) -> Path:
-    try:
-        fig.savefig(path, dpi=dpi)
-    except OSError as exc:
-        raise ResultsError(f"{path}: cannot write: {exc.strerror or exc}") from None
-    return path
 
 
 def _cap_figure(curves: Sequence[CapCurve], path: Path, Figure: Any, Canvas: Any, dpi: int) -> Path:
@@ -69,7 +60,7 @@ def _cap_figure(curves: Sequence[CapCurve], path: Path, Figure: Any, Canvas: Any
         row[0].set_ylabel("success rate")
     axes[0][0].legend(fontsize="x-small", loc="lower right")
     fig.suptitle("success against the step cap (dotted: the paper's 20 % beyond 3 m)", fontsize="small")
-    return _save(fig, path, dpi)
+    return save_figure(fig, path, dpi)
 
 
 def _boundary_lines(ax: Any, lines: Mapping[str, Sequence[SettingBoundary]]) -> None:
@@ -111,7 +102,7 @@ def _range_figure(points: Sequence[SettingBoundary], path: Path, Figure: Any, Ca
     ax.set_ylabel("boundary: success below 50 % (m)")
     ax.set_title("boundary against the radio range (95 % intervals)")
     ax.legend(fontsize="small", loc="lower right")
-    return _save(fig, path, dpi)
+    return save_figure(fig, path, dpi)
 
 
 def _constant_figure(
@@ -129,7 +120,7 @@ def _constant_figure(
     ax.set_ylabel("sweeper's boundary: success below 50 % (m)")
     ax.set_title("the sweeper's boundary against its constants (95 % intervals)")
     ax.legend(fontsize="small", loc="lower left")
-    return _save(fig, path, dpi)
+    return save_figure(fig, path, dpi)
 
 
 def _varies_arena(rows: Sequence[RunRow]) -> bool:

@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from swarmbt.errors import ResultsError, did_you_mean
 
+from .figure_files import save_figure
 from .figures import _matplotlib, plot_folder
 from .store import ResultsStore, StoredSeries
 
@@ -205,9 +206,5 @@ def write_series_figures(
         if handles:
             fig.legend(list(handles.values()), list(handles), loc="outside right upper", fontsize="small")
         path = folder / _filename(column)
-        try:
-            fig.savefig(path, dpi=dpi)
-        except OSError as exc:
-            raise ResultsError(f"{path}: cannot write: {exc.strerror or exc}") from None
-        written.append(path)
+        written.append(save_figure(fig, path, dpi))
     return written
