@@ -57,7 +57,11 @@ EXIT_INTERRUPTED = 130
 SweepArg = Annotated[
     Path, typer.Argument(help="Sweep YAML file.", show_default=False, metavar="SWEEP.yaml")
 ]
-DbArg = Annotated[Path, typer.Argument(help="Results database (SQLite).", show_default=False, metavar="DB")]
+DbArg = Annotated[
+    Path,
+    typer.Argument(help="Results database (SQLite), or a runs file (.csv, .csv.gz) that report --csv wrote.",
+                   show_default=False, metavar="DB"),
+]
 DbOpt = Annotated[
     Path | None,
     typer.Option(
@@ -141,7 +145,8 @@ SeriesColumnOpt = Annotated[
 ]
 CsvOpt = Annotated[
     Path | None,
-    typer.Option("--csv", help="Also export every run to this CSV file.", metavar="FILE", show_default=False),
+    typer.Option("--csv", help="Also export every run to this runs file (CSV; gzip-compressed when FILE ends in "
+                 ".gz), which swarmbt report reads back.", metavar="FILE", show_default=False),
 ]
 ParquetOpt = Annotated[
     Path | None,

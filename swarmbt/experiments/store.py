@@ -60,7 +60,6 @@ table when it is next opened for writing.
 from __future__ import annotations
 
 import contextlib
-import csv
 import json
 import sqlite3
 import zlib
@@ -78,6 +77,8 @@ from swarmbt.errors import MissingExtraError, ResultsError
 from swarmbt.model_version import MODEL_VERSION
 from swarmbt.provenance import fingerprint
 from swarmbt.results import RunResult
+
+from .runs_file import is_runs_file, read_runs_file, write_runs_file
 
 __all__ = [
     "DISTANCE_KEY",
@@ -389,6 +390,8 @@ class ResultsStore:
         SQLite database, or a database of another layout or schema version.
         """
         p = Path(path)
+        if is_runs_file(p):
+            return cls._of_runs_file(p, create=create)
         if p.is_dir():
             raise ResultsError(f"{p}: is a directory, not a results database")
         if not p.exists():
@@ -414,6 +417,19 @@ class ResultsStore:
         except ResultsError:
             conn.close()
             raise
+        return store
+
+    @classmethod
+    def _of_runs_file(cls, p: Path, *, create: bool) -> ResultsStore:
+        """A read-only store over a runs file (:mod:`swarmbt.experiments.runs_file`)."""
+        if create:
+            raise ResultsError(
+                f"{p}: a runs file (.csv, .csv.gz) is read-only: sweep into an SQLite database (.sqlite)"
+            )
+        conn = read_runs_file(p, _SCHEMA + _PROVENANCE_SCHEMA + _SERIES_SCHEMA, COLUMNS)
+        store = cls(conn, p)
+        store._has_provenance = True
+        store._has_series = True
         return store
 
     def _check_integrity(self) -> None:
@@ -757,22 +773,13 @@ class ResultsStore:
     # -- export -------------------------------------------------------------------------------------
 
     def export_csv(self, path: str | Path) -> int:
-        """Write every run to a CSV file (the table's columns; the JSON columns as JSON text).
+        """Write every run to a runs file: CSV of the table's columns, the JSON columns as JSON text,
+        gzip-compressed when ``path`` ends in ``.gz`` (:mod:`swarmbt.experiments.runs_file`; the
+        report reads it back).
 
         Returns the number of rows written.
         """
-        p = Path(path)
-        n = 0
-        try:
-            with p.open("w", newline="", encoding="utf-8") as fh:
-                writer = csv.writer(fh)
-                writer.writerow(COLUMNS)
-                for r in self.conn.execute(self._select()):
-                    writer.writerow(["" if v is None else v for v in tuple(r)])
-                    n += 1
-        except OSError as exc:
-            raise ResultsError(f"{p}: cannot write: {exc.strerror or exc}") from None
-        return n
+        return write_runs_file(path, COLUMNS, (tuple(r) for r in self.conn.execute(self._select())))
 
     def export_parquet(self, path: str | Path) -> int:
         """Write every run to a Parquet file (needs pyarrow: ``pip install swarmbt[parquet]``)."""
