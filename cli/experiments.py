@@ -214,6 +214,46 @@ DistancesOpt = Annotated[
         show_default=False,
     ),
 ]
+OnlyOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--only",
+        help="Only the grid points whose KEY is one of these values, e.g. --only swarm.robots=20,50 "
+        "(repeatable, one key each): part of a large sweep now, the rest later. They are the full "
+        "sweep's very runs, so a later run of the whole file into the same database skips them.",
+        metavar="KEY=V1,V2",
+        show_default=False,
+    ),
+]
+
+
+def _only(items: list[str] | None) -> dict[str, list[Any]] | None:
+    """``--only KEY=V1,V2`` as ``{KEY: [V1, V2]}``, each value read as a YAML scalar (20, 1.5, true)."""
+    if not items:
+        return None
+    import yaml
+
+    out: dict[str, list[Any]] = {}
+    for item in items:
+        key, eq, text = item.partition("=")
+        key = key.strip()
+        if not eq or not key or not text.strip():
+            raise FlagError(f"--only: expected KEY=V1,V2 (e.g. swarm.robots=20,50), got {item!r}")
+        if key in out:
+            raise FlagError(f"--only: key '{key}' is given twice; list its values once: {key}=V1,V2")
+        values: list[Any] = []
+        for part in text.split(","):
+            try:
+                value = yaml.safe_load(part.strip())
+            except yaml.YAMLError:
+                value = part.strip()
+            if value is None or isinstance(value, (list, dict)):
+                raise FlagError(f"--only: '{part.strip()}' in {item!r} is not one value")
+            values.append(value)
+        out[key] = values
+    return out
+
+
 CapStepsOpt = Annotated[
     int | None,
     typer.Option(
@@ -245,6 +285,7 @@ def sweep(
     dask: DaskOpt = None,
     chunk: ChunkOpt = DEFAULT_CHUNK,
     series_every: SeriesEveryOpt = None,
+    only: OnlyOpt = None,
     debug: DebugOpt = False,
 ) -> None:
     """Run every scenario × grid point × seed of SWEEP.yaml into a resumable results database.
@@ -253,14 +294,15 @@ def sweep(
     rerunning an interrupted one (Ctrl-C, SIGKILL, a lost node) runs only what is missing. Each
     finished unit of work is committed at once: a kill never loses a committed run. With
     --series-every K (or series: {every: K} in the sweep file) each run's time series is stored
-    too; `swarmbt report DB --series --plots DIR` plots them.
+    too; `swarmbt report DB --series --plots DIR` plots them. --only KEY=V1,V2 runs part of the
+    grid now (the same runs as the whole sweep's).
 
     Example: `swarmbt sweep scenarios/hoff2010-sweep.yaml --workers 2`
     """
     from swarmbt.experiments.runner import default_db_path
     from swarmbt.experiments.sweepfile import load_sweep
 
-    loaded = load_sweep(sweep_file, series_every=series_every)
+    loaded = load_sweep(sweep_file, series_every=series_every, only=_only(only))
     output.warnings(loaded.warnings)
     path = db if db is not None else default_db_path(loaded)
     outcome = _run(loaded, path, workers=workers, dask=dask, chunk=chunk)
