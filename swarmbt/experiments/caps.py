@@ -1,5 +1,6 @@
 """How many of a study's failures its step caps made: per algorithm and swarm size, the runs that
-did not find the food, and of those the ones the cap stopped (``stopped_by = 'steps'``).
+did not find the food, and of those the ones the cap stopped (``stopped_by = 'steps'``); and, where
+the same worlds also ran with a longer cap, how many of them the longer cap turned into finds.
 
 Read it as the study's check on its own step caps (docs/scaling.md, "Size rules"). A gradient world
 of the scaling study also stops once no robot has changed role for ``stop.quiet_for`` steps (its
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 
 from .store import RunRow
 
-__all__ = ["CAP", "ROBOTS_KEY", "CapShare", "cap_shares"]
+__all__ = ["CAP", "ROBOTS_KEY", "CapPoint", "CapShare", "cap_points", "cap_shares"]
 
 CAP = "steps"
 """``stopped_by`` of a run the step cap stopped."""
@@ -62,3 +63,57 @@ def cap_shares(rows: Iterable[RunRow]) -> list[CapShare]:
         return order.index(scenario), -1 if robots is None else robots
 
     return [CapShare(s, n, *c) for (s, n), c in sorted(counts.items(), key=key)]
+
+
+@dataclass(frozen=True)
+class CapPoint:
+    """One algorithm, swarm size and food distance run twice, the same seeds with two step caps.
+
+    ``found`` and ``found_longer`` count the seeds that found the food under ``cap`` and under
+    ``longer``; a world's steps are the same whatever its cap until the shorter one ends, so the
+    difference is exactly the worlds that found the food only after ``cap`` (``late``).
+    """
+
+    scenario: str
+    robots: int | None
+    distance: float
+    seeds: int
+    cap: int
+    found: int
+    longer: int
+    found_longer: int
+
+    @property
+    def late(self) -> int:
+        """Worlds that found the food only with the longer cap."""
+        return self.found_longer - self.found
+
+
+def cap_points(study: Iterable[RunRow], longer: Iterable[RunRow]) -> list[CapPoint]:
+    """:class:`CapPoint` for each (scenario, swarm size, food distance) of ``longer`` that ``study``
+    also ran, over the seeds both have, in the order of ``longer``.
+
+    ``longer``'s runs are those of a cap-sensitivity sweep: the study's cells with another step cap.
+    A point whose cells differ in anything but the cap is not told apart here; the sweep files keep
+    them alike (tests/experiments/test_scaling_sweep.py).
+    """
+    def key(r: RunRow) -> tuple[str, int | None, float]:
+        robots = r.grid.get(ROBOTS_KEY)
+        return r.scenario, int(robots) if robots is not None else None, r.food_distance
+
+    short: dict[tuple[str, int | None, float], dict[int, RunRow]] = defaultdict(dict)
+    for r in study:
+        short[key(r)][r.seed] = r
+    long: dict[tuple[str, int | None, float], dict[int, RunRow]] = defaultdict(dict)
+    for r in longer:
+        long[key(r)][r.seed] = r
+    out = []
+    for k, runs in long.items():
+        seeds = sorted(set(runs) & set(short.get(k, {})))
+        if not seeds:
+            continue
+        a, b = [short[k][s] for s in seeds], [runs[s] for s in seeds]
+        out.append(CapPoint(scenario=k[0], robots=k[1], distance=k[2], seeds=len(seeds),
+                            cap=max(r.steps for r in a), found=sum(r.found for r in a),
+                            longer=max(r.steps for r in b), found_longer=sum(r.found for r in b)))
+    return out

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib.util
 from pathlib import Path
 
-from swarmbt.experiments.caps import cap_shares
+from swarmbt.experiments.caps import cap_points, cap_shares
 from swarmbt.experiments.executors import InProcessExecutor
 from swarmbt.experiments.runner import run_sweep
 from swarmbt.experiments.store import ResultsStore
@@ -45,3 +45,26 @@ def test_failures_stopped_by_the_cap_are_told_from_those_a_quiet_rule_stopped(tm
     spec.loader.exec_module(script)
     text = script.table(str(db))
     assert "| random_walk | 6 | 3 | 3 | 0 | 0 % |" in text and "| slower | 6 | 3 | 3 | 3 | 100 % |" in text
+
+
+LONGER = QUIET.replace("name: caps", "name: longer").replace("{steps: 30}", "{steps: 400}")
+
+
+def test_a_longer_cap_counts_the_worlds_it_turned_into_finds_seed_for_seed(tmp_path: Path) -> None:
+    # the slower random walk finds food 3 m out in none of 3 worlds by step 30, in some by step 400
+    short_db, long_db = tmp_path / "short.sqlite", tmp_path / "long.sqlite"
+    for text, db in ((QUIET, short_db), (LONGER, long_db)):
+        with ResultsStore.open(db, create=True) as store:
+            run_sweep(load_sweep(sweep_file(tmp_path, text)), store, InProcessExecutor())
+    with ResultsStore.open(short_db) as a, ResultsStore.open(long_db) as b:
+        short, longer = a.rows(), b.rows()
+    points = {p.scenario: p for p in cap_points(short, longer)}
+    slower = points["slower"]
+    assert (slower.robots, slower.distance, slower.seeds) == (6, 3.0, 3)
+    assert (slower.cap, slower.found, slower.longer) == (30, 0, 400)
+    found_late = sum(r.found for r in longer if r.scenario == "slower")
+    assert slower.found_longer == found_late and slower.late == found_late
+    assert found_late > 0, "the test needs a world the longer cap lets find the food"
+    # the quiet rule stopped the random walk's worlds alike under both files: nothing changes
+    walk = points["random_walk"]
+    assert (walk.found, walk.found_longer, walk.late) == (0, 0, 0)

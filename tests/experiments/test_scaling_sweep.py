@@ -91,3 +91,16 @@ def test_every_cell_of_the_study_loads() -> None:
     assert set(pairs) == {(a, n) for a in ("gradient", "sweeper", "adaptive") for n in SIZES}
     assert all(k == 11 for k in pairs.values())
     assert sweep.runs == 3960 and sweep.seeds == tuple(range(20))
+
+
+def test_the_cap_points_are_study_cells_with_the_cap_doubled() -> None:
+    caps = load_sweep(SCENARIOS / "scaling-caps-sweep.yaml", seed_count=1)
+    study = load_sweep(SCALING, seed_count=1, only={"swarm.robots": [20, 50, 100, 200]})
+    by_point = {(c.scenario, c.loaded.model.swarm.robots, c.food_distance): c for c in study.cells}
+    assert Counter(c.scenario for c in caps.cells) == {"gradient": 4, "sweeper": 4, "adaptive": 4}
+    for cell in caps.cells:
+        model = cell.loaded.model
+        twin = by_point[(cell.scenario, model.swarm.robots, cell.food_distance)].loaded.model
+        assert model.steps == 2 * twin.steps
+        assert model.model_copy(update={"steps": twin.steps}) == twin
+    assert caps.seeds == study.seeds
