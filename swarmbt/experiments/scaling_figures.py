@@ -83,6 +83,12 @@ def write_scaling_figure(
     ax.set_yscale("log")
     ax.set_xticks(sizes, [f"{n:,}" for n in sizes])
     ax.set_xticks([], minor=True)
+    # metres as plain numbers (2, 5, 10), not powers of ten, on the log axis
+    from matplotlib.ticker import FuncFormatter
+
+    plain = FuncFormatter(lambda y, _pos: f"{y:g}")
+    ax.yaxis.set_major_formatter(plain)
+    ax.yaxis.set_minor_formatter(plain)
     ax.set_xlabel("robots")
     ax.set_ylabel(f"boundary: success below {100 * level:g} % (m)")
     ax.set_title("region boundary against swarm size (95 % intervals)")
