@@ -93,22 +93,27 @@ def cap_points(study: Iterable[RunRow], longer: Iterable[RunRow]) -> list[CapPoi
     """:class:`CapPoint` for each (scenario, swarm size, food distance) of ``longer`` that ``study``
     also ran, over the seeds both have, in the order of ``longer``.
 
-    ``longer``'s runs are those of a cap-sensitivity sweep: the study's cells with another step cap.
-    A point whose cells differ in anything but the cap is not told apart here; the sweep files keep
-    them alike (tests/experiments/test_scaling_sweep.py).
+    Sorted as :func:`cap_shares` is: scenarios in the order ``study`` first has them, then size
+    and distance ascending. ``longer``'s runs are those of a cap-sensitivity sweep: the study's
+    cells with another step cap. A point whose cells differ in anything but the cap is not told
+    apart here; the sweep files keep them alike (tests/experiments/test_scaling_sweep.py).
     """
     def key(r: RunRow) -> tuple[str, int | None, float]:
         robots = r.grid.get(ROBOTS_KEY)
         return r.scenario, int(robots) if robots is not None else None, r.food_distance
 
     short: dict[tuple[str, int | None, float], dict[int, RunRow]] = defaultdict(dict)
+    order: list[str] = []
     for r in study:
         short[key(r)][r.seed] = r
+        if r.scenario not in order:
+            order.append(r.scenario)
     long: dict[tuple[str, int | None, float], dict[int, RunRow]] = defaultdict(dict)
     for r in longer:
         long[key(r)][r.seed] = r
     out = []
-    for k, runs in long.items():
+    for k, runs in sorted(long.items(), key=lambda item: (
+            order.index(item[0][0]) if item[0][0] in order else len(order), item[0][1] or 0, item[0][2])):
         seeds = sorted(set(runs) & set(short.get(k, {})))
         if not seeds:
             continue
