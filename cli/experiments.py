@@ -225,6 +225,17 @@ OnlyOpt = Annotated[
         show_default=False,
     ),
 ]
+ResumeFromOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--resume-from",
+        help="First copy into the database this sweep's runs from FILE (a runs file that report --csv "
+        "wrote, or another database), after rerunning the shortest of them to check its digest; then "
+        "run only what is missing. Exit 2 if FILE was made by another model version.",
+        metavar="FILE",
+        show_default=False,
+    ),
+]
 
 
 def _only(items: list[str] | None) -> dict[str, list[Any]] | None:
@@ -286,6 +297,7 @@ def sweep(
     chunk: ChunkOpt = DEFAULT_CHUNK,
     series_every: SeriesEveryOpt = None,
     only: OnlyOpt = None,
+    resume_from: ResumeFromOpt = None,
     debug: DebugOpt = False,
 ) -> None:
     """Run every scenario × grid point × seed of SWEEP.yaml into a resumable results database.
@@ -295,7 +307,8 @@ def sweep(
     finished unit of work is committed at once: a kill never loses a committed run. With
     --series-every K (or series: {every: K} in the sweep file) each run's time series is stored
     too; `swarmbt report DB --series --plots DIR` plots them. --only KEY=V1,V2 runs part of the
-    grid now (the same runs as the whole sweep's).
+    grid now (the same runs as the whole sweep's). --resume-from FILE carries a study on from the
+    runs file of an earlier machine.
 
     Example: `swarmbt sweep scenarios/hoff2010-sweep.yaml --workers 2`
     """
@@ -305,7 +318,7 @@ def sweep(
     loaded = load_sweep(sweep_file, series_every=series_every, only=_only(only))
     output.warnings(loaded.warnings)
     path = db if db is not None else default_db_path(loaded)
-    outcome = _run(loaded, path, workers=workers, dask=dask, chunk=chunk)
+    outcome = _run(loaded, path, workers=workers, dask=dask, chunk=chunk, resume=resume_from)
     console = output.out()
     console.print(_counts_table(loaded.name, outcome.counts))
     console.print(_outcome_line(outcome), soft_wrap=True)
@@ -313,7 +326,14 @@ def sweep(
 
 
 def _run(
-    loaded: Sweep, path: Path, *, workers: int | None, dask: str | None, chunk: int, as_json: bool = False
+    loaded: Sweep,
+    path: Path,
+    *,
+    workers: int | None,
+    dask: str | None,
+    chunk: int,
+    as_json: bool = False,
+    resume: Path | None = None,
 ) -> SweepOutcome:
     """Open the database, run the sweep with a progress display; exit 130 when interrupted."""
     from swarmbt.experiments.executors import make_executor
@@ -321,17 +341,21 @@ def _run(
     from swarmbt.experiments.store import ResultsStore
 
     executor = make_executor(workers=workers, dask=dask)
-    with (
-        ResultsStore.open(path, create=True) as store,
-        _progress(loaded, executor, bar=not as_json) as progress,
-    ):
-        try:
-            with _sigterm_as_interrupt():
-                outcome = run_sweep(loaded, store, executor, chunk=chunk, progress=progress)
-        except SweepInterrupted as stop:
-            progress.close()
-            output.error(str(stop))
-            raise typer.Exit(EXIT_INTERRUPTED) from None
+    with ResultsStore.open(path, create=True) as store:
+        if resume is not None:
+            from swarmbt.experiments.resume import resume_from
+
+            copied = resume_from(store, resume, loaded)
+            if not as_json:
+                output.out().print(Text(copied.describe(resume)), soft_wrap=True)
+        with _progress(loaded, executor, bar=not as_json) as progress:
+            try:
+                with _sigterm_as_interrupt():
+                    outcome = run_sweep(loaded, store, executor, chunk=chunk, progress=progress)
+            except SweepInterrupted as stop:
+                progress.close()
+                output.error(str(stop))
+                raise typer.Exit(EXIT_INTERRUPTED) from None
     versions = outcome.versions
     if len(versions) > 1:
         output.warnings(
