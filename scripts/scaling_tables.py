@@ -42,7 +42,18 @@ def predicted(points: Sequence[ScalingPoint], p: ScalingPoint) -> float | None:
     return float(b0) * (p.robots / base.robots) ** k
 
 
+def complete(points: Sequence[ScalingPoint]) -> list[ScalingPoint]:
+    """The points whose every grid distance holds as many runs as the fullest point's (a size still
+    running, or resumed part-way, is left out of the boundary table rather than quoted early)."""
+    if not points:
+        return []
+    distances = max(len(p.distances) for p in points)
+    seeds = max(max(p.runs) for p in points)
+    return [p for p in points if len(p.distances) == distances and min(p.runs) == seeds]
+
+
 def boundary_table(points: Sequence[ScalingPoint]) -> list[str]:
+    points = complete(points)
     out = ["| algorithm | robots | boundary (m) | 95 % interval (m) | predicted (m) | measured / predicted |",
            "|---|---|---|---|---|---|"]
     for p in points:
@@ -112,6 +123,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     with ResultsStore.open(db) as store:
         points = scaling(store.iter_rows())
     print("\n".join(boundary_table(points)))
+    unfinished = [p for p in points if p not in complete(points)]
+    if unfinished:
+        print("\nnot yet complete, left out: " + "; ".join(
+            f"{p.scenario} at {p.robots} robots ({sum(p.runs)} runs over {len(p.distances)} distances)"
+            for p in unfinished))
     print()
     print("\n".join(cost_table(db)))
     print()
