@@ -657,10 +657,11 @@ def provenance_lines(result: Report) -> list[Text]:
     ]
     unrecorded = result.unrecorded or 0
     if unrecorded:
-        lines.append(
-            Text(f"ran on: not recorded for {unrecorded} run{'s' if unrecorded != 1 else ''} (made before "
-                 "swarmbt recorded provenance)")
-        )
+        from swarmbt.experiments.runs_file import is_runs_file
+
+        why = ("a runs file keeps no provenance: the database it was exported from does"
+               if result.source and is_runs_file(result.source) else "made before swarmbt recorded provenance")
+        lines.append(Text(f"ran on: not recorded for {unrecorded} run{'s' if unrecorded != 1 else ''} ({why})"))
     if len(envs) > 1:
         keys = [k for k in dict.fromkeys(k for env in envs for k in env) if k not in _NOT_COMPARED]
         differ = [k for k in keys if len({json.dumps(env.get(k), sort_keys=True) for env in envs}) > 1]

@@ -55,6 +55,8 @@ def test_the_report_of_a_runs_file_is_the_databases(database: Path, tmp_path: Pa
     again = invoke("report", str(path), "--json")
     assert again.exit_code == 0, again.output
     assert json.loads(again.stdout)["runs"] == len(ROWS)
+    text = invoke("report", str(path))
+    assert f"not recorded for {len(ROWS)} runs (a runs file keeps no provenance" in text.stdout, text.stdout
 
 
 def test_a_compressed_runs_file_has_the_same_bytes_whenever_written(database: Path, tmp_path: Path) -> None:
