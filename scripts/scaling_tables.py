@@ -1,6 +1,6 @@
 """Print the scaling study's tables as Markdown, for docs/scaling.md.
 
-    python scripts/scaling_tables.py docs/data/scaling.csv.gz     (or the study's database)
+    python scripts/scaling_tables.py docs/data/scaling.csv.gz [--write]     (or the study's database)
 
 The boundaries are those of ``swarmbt report`` (:mod:`swarmbt.experiments.scaling`): per algorithm
 and swarm size, where success falls below one half, with its 95 % bootstrap interval, beside the
@@ -20,6 +20,7 @@ import argparse
 import math
 from collections import defaultdict
 from collections.abc import Sequence
+from pathlib import Path
 
 from swarmbt.experiments.scaling import ScalingPoint, scaling
 from swarmbt.experiments.store import ROBOTS_KEY, ResultsStore
@@ -109,6 +110,25 @@ def savings_table(db: str) -> list[str]:
     return out
 
 
+def replace_table(text: str, table: Sequence[str]) -> str:
+    """``text`` with the Markdown table whose header line is ``table[0]`` replaced by ``table``."""
+    start = text.index(table[0] + "\n")
+    end = text.find("\n\n", start)
+    return text[:start] + "\n".join(table) + (text[end:] if end >= 0 else "\n")
+
+
+def write_pages(points: Sequence[ScalingPoint], db: str) -> None:
+    """Rewrite the tables docs/scaling.md and docs/scaling-results.md quote, in place."""
+    docs = Path(__file__).resolve().parents[1] / "docs"
+    page = docs / "scaling.md"
+    page.write_text(replace_table(page.read_text(encoding="utf-8"), boundary_table(points)), encoding="utf-8")
+    page = docs / "scaling-results.md"
+    text = page.read_text(encoding="utf-8")
+    for table in (cost_table(db), savings_table(db)):
+        text = replace_table(text, table)
+    page.write_text(text, encoding="utf-8")
+
+
 def _sci(x: int) -> str:
     if x == 0:
         return "0"
@@ -119,7 +139,10 @@ def _sci(x: int) -> str:
 def main(argv: Sequence[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("db", help="the study's results database or runs file")
-    db = parser.parse_args(argv).db
+    parser.add_argument("--write", action="store_true",
+                        help="rewrite these tables where docs/scaling.md and docs/scaling-results.md quote them")
+    args = parser.parse_args(argv)
+    db = args.db
     with ResultsStore.open(db) as store:
         points = scaling(store.iter_rows())
     print("\n".join(boundary_table(points)))
@@ -132,6 +155,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     print("\n".join(cost_table(db)))
     print()
     print("\n".join(savings_table(db)))
+    if args.write:
+        write_pages(points, db)
 
 
 if __name__ == "__main__":
