@@ -15,6 +15,7 @@ from .conftest import REPO, invoke
 
 RESULTS = REPO / "docs" / "data" / "scaling.csv.gz"
 CAPS = REPO / "docs" / "data" / "scaling-caps.csv.gz"
+IN_PROGRESS = REPO / "docs" / "data" / "scaling-in-progress.csv.gz"
 PAGE = REPO / "docs" / "scaling.md"
 EXPLAINED = REPO / "docs" / "scaling-results.md"
 STUDIED = {20, 50, 100}
@@ -63,3 +64,24 @@ def test_the_cap_tables_are_the_files() -> None:
     for table in (caps.table(str(RESULTS)), caps.caps_table(str(RESULTS), str(CAPS))):
         missing = [line for line in table.splitlines() if line not in page]
         assert not missing, "docs/scaling-results.md lacks (python scripts/cap_failures.py ...):\n" + "\n".join(missing)
+
+
+def test_the_files_hold_exactly_the_sweeps_runs() -> None:
+    """The committed runs are the shipped sweep's cells, each size complete (a size under way in
+    docs/data/scaling-in-progress.csv.gz, its runs the sweep's too): a scenario change that moves a
+    content hash shows here, and the study is then to be rerun for it."""
+    from swarmbt.experiments.store import ROBOTS_KEY
+    from swarmbt.experiments.sweepfile import load_sweep
+
+    sweep_file = REPO / "scenarios" / "scaling-sweep.yaml"
+    with ResultsStore.open(RESULTS) as store:
+        held = store.done_keys()
+    assert held == load_sweep(sweep_file, only={ROBOTS_KEY: sorted(STUDIED)}).keys()
+    if IN_PROGRESS.exists():
+        with ResultsStore.open(IN_PROGRESS) as store:
+            rows = store.rows()
+        sizes = sorted({r.grid[ROBOTS_KEY] for r in rows})
+        assert not set(sizes) & STUDIED
+        wanted = load_sweep(sweep_file, only={ROBOTS_KEY: sizes}).keys()
+        got = {(r.scenario_hash, r.seed) for r in rows}
+        assert got < wanted, "an in-progress size is complete: run scripts/scaling_export.py"
