@@ -21,7 +21,10 @@ from collections.abc import Sequence
 import numpy as np
 
 import swarmbt.api as api
+from swarmbt.experiments.scaling import study_settings as study
 from swarmbt.sim import Simulation, run_scenario
+
+SWEEP = "scenarios/scaling-sweep.yaml"
 
 RANGE = 1.5
 """The shipped radio range r_c (m)."""
@@ -31,18 +34,11 @@ SECTORS = 36
 
 
 def study_settings(n: int) -> dict[str, object]:
-    """The scaling study's size rules for the gradient (scenarios/scaling-sweep.yaml)."""
-    radius = n / 4
-    field = RANGE * math.sqrt(n / 5)
-    return {
-        "swarm.robots": n,
-        "world.arena_radius": radius,
-        "world.food.distance": round(0.9 * radius, 2),
-        "signals.nest_gradient.gradient.max_hops": max(40, n // 2),
-        "signals.food_gradient.gradient.max_hops": max(40, n // 2),
-        "steps": round(2500 * math.sqrt(n / 20)),
-        "stop.quiet_for": max(500, round(4 * field / 0.05)),
-    }
+    """The scaling study's settings for the gradient at ``n`` robots (scenarios/scaling-sweep.yaml), the
+    food out of reach."""
+    settings: dict[str, object] = dict(study(SWEEP, n, "gradient.yaml"))
+    settings["world.food.distance"] = round(0.9 * n / 4, 2)  # 0.9 x the arena's radius, N/4 m
+    return settings
 
 
 class FieldProbe:

@@ -25,23 +25,22 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 import swarmbt.api as api
+from swarmbt.experiments.scaling import study_settings as study
 from swarmbt.sim import Simulation, run_scenario
+
+SWEEP = "scenarios/scaling-sweep.yaml"
 
 RANGE = 1.5
 """The shipped radio range r_c (m)."""
 
 
 def study_settings(n: int) -> dict[str, object]:
-    """The scaling study's size rules for the sweeper (scenarios/scaling-sweep.yaml)."""
-    radius = n / 4
-    return {
-        "swarm.robots": n,
-        "world.arena_radius": radius,
-        "world.food.distance": round(0.9 * radius, 2),
-        "signals.nest_gradient.gradient.max_hops": max(40, n // 2),
-        "signals.food_gradient.gradient.max_hops": max(40, n // 2),
-        "steps": 1000 + 200 * n,
-    }
+    """The scaling study's settings for the sweeper at ``n`` robots (scenarios/scaling-sweep.yaml), the
+    food out of reach, for one turn of the line."""
+    settings: dict[str, object] = dict(study(SWEEP, n, "sweeper.yaml"))
+    settings["world.food.distance"] = round(0.9 * n / 4, 2)  # 0.9 x the arena's radius, N/4 m
+    settings["steps"] = 1000 + 200 * n
+    return settings
 
 
 def line_of(points: np.ndarray, nest: np.ndarray) -> tuple[float, int, float, float]:

@@ -20,13 +20,14 @@ from __future__ import annotations
 import json
 from collections.abc import Iterable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from .calibrated import labelled
 from .regions import LEVEL, Boundary, boundary
 from .store import DISTANCE_KEY, ROBOTS_KEY, RunRow
 
-__all__ = ["ScalingPoint", "scaling"]
+__all__ = ["ScalingPoint", "scaling", "study_settings"]
 
 
 @dataclass(frozen=True)
@@ -96,3 +97,19 @@ def scaling(rows: Iterable[RunRow], *, level: float = LEVEL) -> tuple[ScalingPoi
             bound = labelled(boundary(ds, found, runs, level=level), groups[(scenario, n)])
             out.append(ScalingPoint(scenario, n, tuple(ds), runs, found, bound))
     return tuple(out)
+
+
+def study_settings(sweep_file: str | Path, robots: int, scenario_file: str) -> dict[str, Any]:
+    """The keys a scaling sweep sets for ``scenario_file`` at ``robots`` robots, food distance aside:
+    its grid's values and ``per_scenario`` settings, read from the sweep file itself.
+
+    When: a probe that runs the study's worlds under other conditions (the food out of reach, a
+    single turn) and must stay on the study's size rules (scripts/gradient_field.py,
+    scripts/sweeper_line.py). Raises ``KeyError`` when the sweep has no such cell.
+    """
+    from .sweepfile import load_sweep
+
+    for cell in load_sweep(sweep_file, only={ROBOTS_KEY: [robots]}).cells:
+        if cell.scenario_file == scenario_file:
+            return {k: v for k, v in {**cell.grid, **cell.settings}.items() if k != DISTANCE_KEY}
+    raise KeyError(f"{sweep_file}: no cell of {scenario_file} at {robots} robots")

@@ -104,3 +104,16 @@ def test_the_cap_points_are_study_cells_with_the_cap_doubled() -> None:
         assert model.steps == 2 * twin.steps
         assert model.model_copy(update={"steps": twin.steps}) == twin
     assert caps.seeds == study.seeds
+
+
+def test_study_settings_are_the_sweep_files_own_for_one_scenario_and_size() -> None:
+    from swarmbt.experiments.scaling import study_settings
+
+    sweep = SCALING
+    assert study_settings(sweep, 100, "gradient.yaml") == {
+        "swarm.robots": 100, "world.arena_radius": 25.0, "signals.nest_gradient.gradient.max_hops": 50,
+        "signals.food_gradient.gradient.max_hops": 50, "steps": 6000, "stop.quiet_for": 600,
+    }
+    assert study_settings(sweep, 20, "adaptive.yaml")["signals.walker_gradient.gradient.max_hops"] == 8
+    with pytest.raises(KeyError, match=r"no cell of random_walk\.yaml at 20 robots"):
+        study_settings(sweep, 20, "random_walk.yaml")
